@@ -1,0 +1,21 @@
+"""Physical constants and unit conversions used across simcore (SI inside)."""
+
+GRAVITY_MPS2 = 9.80665
+GAS_CONSTANT_AIR_J_PER_KG_K = 287.05
+
+MPH_TO_MPS = 0.44704
+MPS_TO_MPH = 1.0 / MPH_TO_MPS
+KPH_TO_MPS = 1.0 / 3.6
+MILE_M = 1609.344
+FOOT_M = 0.3048
+LBF_TO_N = 4.4482216152605
+LB_TO_KG = 0.45359237
+HP_TO_W = 745.69987
+RPM_TO_RADPS = 2.0 * 3.141592653589793 / 60.0
+RADPS_TO_RPM = 1.0 / RPM_TO_RADPS
+J_PER_KWH = 3.6e6
+KWH_PER_GALLON_GASOLINE_EQUIVALENT = 33.705
+
+# EPA coast-down coefficients are given in lbf, lbf/mph and lbf/mph^2.
+EPA_B_TO_N_PER_MPS = LBF_TO_N / MPH_TO_MPS
+EPA_C_TO_N_PER_MPS2 = LBF_TO_N / MPH_TO_MPS**2
