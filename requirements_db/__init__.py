@@ -1,0 +1,1 @@
+"""Requirements, test legs and test cases of the PSC, with a change history."""

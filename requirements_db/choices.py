@@ -1,0 +1,64 @@
+"""Choice sets of the requirements_db app."""
+
+from django.db import models
+
+
+class Category(models.TextChoices):
+    SAFETY = "safety", "Software and systems safety"
+    HARDWARE = "hardware", "Hardware"
+    PERFORMANCE = "performance", "Performance"
+
+
+class VerificationMethod(models.TextChoices):
+    TEST = "test", "Test"
+    ANALYSIS = "analysis", "Analysis"
+    INSPECTION = "inspection", "Inspection"
+    DEMONSTRATION = "demonstration", "Demonstration"
+
+
+class VModelLevel(models.TextChoices):
+    MIL = "MIL", "Model in the loop"
+    SIL = "SIL", "Software in the loop"
+    HIL = "HIL", "Hardware in the loop"
+    VIL = "VIL", "Vehicle in the loop"
+
+
+class Comparator(models.TextChoices):
+    LE = "<=", "<="
+    LT = "<", "<"
+    GE = ">=", ">="
+    GT = ">", ">"
+    EQ = "==", "=="
+
+
+class TestLegKind(models.TextChoices):
+    __test__ = False  # not a pytest test class despite the name
+
+    SAFETY = "systems_safety", "Systems safety"
+    FUNCTIONALITY = "functionality", "Functionality"
+    PERFORMANCE = "performance", "Performance"
+    ENERGY = "energy_consumption", "Energy consumption"
+    CAVS = "cavs", "CAVs"
+    CALIBRATION = "calibration", "Calibration"
+
+
+class ChangeAction(models.TextChoices):
+    CREATED = "created", "Created"
+    CHANGED = "changed", "Changed"
+    DELETED = "deleted", "Deleted"
+
+
+# The simcore result keys a measurable requirement or test case can name (INTERFACES.md).
+METRICS = (
+    "ivm60_s",
+    "t50_70_s",
+    "braking_distance_m",
+    "energy_kwh_per_100mi",
+    "mpge",
+    "distance_mi",
+    "range_mi",
+    "range_combined_mi",
+    "range_adjusted_mi",
+    "max_speed_error_mph",
+    "rms_speed_error_mph",
+)

@@ -1,0 +1,6 @@
+"""Models of the requirements_db app."""
+
+from .history import ChangeRecord
+from .requirements import Requirement, TestCase, TestLeg
+
+__all__ = ["ChangeRecord", "Requirement", "TestCase", "TestLeg"]
