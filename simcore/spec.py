@@ -85,12 +85,17 @@ DRIVE_UNIT = {
     "max_speed_rpm": num(None, gt=0, doc="motor speed limit; generic: 16000 rpm"),
     "gear_ratio": num(None, gt=0, doc="single-speed reduction G; generic: 9.0"),
     "gearbox_efficiency": num(0.97, gt=0, le=1, doc="gamma"),
-    "gearbox_loss_coefficient": num(0.004, ge=0, lt=1, doc="phi, spin loss as a share of T_cap"),
+    "gearbox_loss_coefficient": num(
+        0.001, ge=0, lt=1, doc="phi: spin loss torque as a share of T_cap (oil churning, bearings)"
+    ),
     "rotor_inertia_kg_m2": num(None, ge=0, doc="generic: scaled with peak torque"),
     "regen_peak_torque_nm": num(None, gt=0, doc="generating envelope; symmetric if absent"),
     "regen_peak_power_kw": num(None, gt=0, doc="generating envelope; symmetric if absent"),
     "torque_speed_envelope": obj(
-        {"speed_rpm": Field("numbers", required=True), "torque_nm": Field("numbers", required=True)},
+        {
+            "speed_rpm": Field("numbers", required=True),
+            "torque_nm": Field("numbers", required=True),
+        },
         doc="tabulated max motor torque vs speed, replacing min(T_cap, P/w)",
     ),
     "loss_model": obj(LOSS_MODEL, doc="generic: coefficients scaled from the reference unit"),
@@ -180,9 +185,7 @@ CONTROLLER = {
     "regen_soc_derate": obj(
         {"full_below_soc": num(0.90, ge=0, le=1), "zero_at_soc": num(0.98, ge=0, le=1)}
     ),
-    "regen_speed_derate": obj(
-        {"zero_below_mps": num(0.5, ge=0), "full_above_mps": num(2.5, ge=0)}
-    ),
+    "regen_speed_derate": obj({"zero_below_mps": num(0.5, ge=0), "full_above_mps": num(2.5, ge=0)}),
     "reallocation_safety_factor": num(1.0, gt=0, le=1),
     "driver": obj(
         {
@@ -365,7 +368,8 @@ def load_spec(path: str | Path) -> VehicleSpec:
     try:
         document = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise SpecError("", f"{path}: bad JSON at line {exc.lineno} column {exc.colno}: {exc.msg}")
+        where = f"line {exc.lineno} column {exc.colno}"
+        raise SpecError("", f"{path}: bad JSON at {where}: {exc.msg}") from None
     return parse_spec(document)
 
 
@@ -391,7 +395,9 @@ def _check_consistency(v: dict) -> None:
         raise SpecError("battery.initial_soc", "must lie within [soc_min, soc_max]")
     if bat["ocv_table"] is not None:
         t = bat["ocv_table"]
-        _check_curve("battery.ocv_table", t["soc"], t["voltage_v"], x_name="soc", y_name="voltage_v")
+        _check_curve(
+            "battery.ocv_table", t["soc"], t["voltage_v"], x_name="soc", y_name="voltage_v"
+        )
 
     seen = set()
     for i, du in enumerate(v["drive_units"]):
@@ -404,8 +410,13 @@ def _check_consistency(v: dict) -> None:
             raise SpecError(f"{path}.thermal.derate_end_k", "must exceed derate_start_k")
         env = du["torque_speed_envelope"]
         if env is not None:
-            _check_curve(f"{path}.torque_speed_envelope", env["speed_rpm"], env["torque_nm"],
-                         x_name="speed_rpm", y_name="torque_nm")
+            _check_curve(
+                f"{path}.torque_speed_envelope",
+                env["speed_rpm"],
+                env["torque_nm"],
+                x_name="speed_rpm",
+                y_name="torque_nm",
+            )
         lm = du["loss_model"]
         if lm is not None:
             _check_loss_model(f"{path}.loss_model", lm)
@@ -416,7 +427,9 @@ def _check_consistency(v: dict) -> None:
         raise SpecError("controller.regen_soc_derate.zero_at_soc", "must exceed full_below_soc")
     d = ctl["regen_speed_derate"]
     if d["full_above_mps"] <= d["zero_below_mps"]:
-        raise SpecError("controller.regen_speed_derate.full_above_mps", "must exceed zero_below_mps")
+        raise SpecError(
+            "controller.regen_speed_derate.full_above_mps", "must exceed zero_below_mps"
+        )
 
 
 def _check_curve(path: str, x: list, y: list, *, x_name: str, y_name: str) -> None:

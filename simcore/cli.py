@@ -1,0 +1,92 @@
+"""The command line: ``python -m simcore run SPEC.json --test TEST [...] --json``.
+
+Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from .cycles import load_cycle_csv
+from .errors import SimcoreInputError
+from .procedures import ALL, ENERGY_TESTS, TESTS, run_test
+from .spec import STRATEGIES, load_spec
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, not argparse's usage block
+        raise SimcoreInputError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="python -m simcore", description="EV powertrain simulation core")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="run a test procedure on a vehicle spec file")
+    run.add_argument("spec", help="vehicle-spec/1 JSON file")
+    run.add_argument("--test", required=True, help=f"one of {', '.join((*TESTS, ALL))}")
+    run.add_argument("--strategy", help=f"override the spec's strategy ({', '.join(STRATEGIES)})")
+    run.add_argument("--no-regen", action="store_true", help="positive torque only")
+    run.add_argument("--cycle-file", help="drive-cycle CSV replacing the energy test's trace")
+    run.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    return parser
+
+
+def _run(args) -> dict:
+    if args.test not in (*TESTS, ALL):
+        raise SimcoreInputError(
+            f"--test: unknown test {args.test!r} (one of {', '.join((*TESTS, ALL))})"
+        )
+    if args.strategy is not None and args.strategy.upper() not in STRATEGIES:
+        raise SimcoreInputError(
+            f"--strategy: unknown strategy {args.strategy!r} (one of {', '.join(STRATEGIES)})"
+        )
+    cycle = None
+    if args.cycle_file:
+        if args.test not in ENERGY_TESTS:
+            known = ", ".join(ENERGY_TESTS)
+            raise SimcoreInputError(
+                f"--cycle-file: applies to an energy test ({known}), not {args.test!r}"
+            )
+        cycle = load_cycle_csv(args.cycle_file)
+    spec = load_spec(args.spec)
+    regen = False if args.no_regen else None
+    return run_test(spec, args.test, args.strategy, regen, cycle=cycle)
+
+
+def _finite(obj):
+    """JSON has no NaN or infinity: report them as null."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    return obj
+
+
+def _print_table(out: dict, indent: str = "") -> None:
+    for key, value in out.items():
+        if isinstance(value, dict):
+            print(f"{indent}{key}:")
+            _print_table(value, indent + "  ")
+        elif isinstance(value, float):
+            print(f"{indent}{key:24s} {value:.4g}")
+        else:
+            print(f"{indent}{key:24s} {value}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        out = _finite(_run(args))
+    except SimcoreInputError as exc:
+        print(f"simcore: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.json:
+        print(json.dumps(out))
+    else:
+        _print_table(out)
+    return 0

@@ -1,0 +1,246 @@
+"""Drive unit: permanent-magnet motor + inverter + single-speed gearbox, no disconnect.
+
+Loss of the motor and inverter (Larminie & Lowry), motoring and generating alike::
+
+    P_loss = kc T^2 + ki w + kw w^3 + C          (T in N m, w motor speed in rad/s)
+
+or a tabulated loss / efficiency map over (speed, |torque|). Electrical power = T w + P_loss.
+
+Gearbox loss, with gamma the efficiency and phi the spin-loss coefficient::
+
+    P_loss,gb = (1 - gamma) |T w| + phi T_cap w
+
+so the axle torque is tau = G (gamma T - phi T_cap) when motoring, tau = G ((2 - gamma) T - phi
+T_cap) when generating (the proportional loss always comes off the power flowing through, so the
+map from T to tau is continuous and invertible). The controller works with the *effective* axle
+torque u = tau - d, where d = -G phi T_cap is the spin drag that the unit puts on the axle
+whatever its torque; u depends on T alone.
+
+Torque-speed envelope: T_max(w) = min(T_cap, P_peak / w) up to the maximum speed, or a tabulated
+curve; the generating envelope is the mirror image unless given.
+
+A drive unit known only by its peak power is the *generic scaled unit*: base speed
+``GENERIC_BASE_SPEED_RPM``, top speed ``GENERIC_MAX_SPEED_RPM``, gear ratio ``GENERIC_GEAR_RATIO``,
+T_cap = P_peak / base speed, and loss coefficients from :func:`scaled_loss_coefficients`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .units import RPM_TO_RADPS
+
+GENERIC_BASE_SPEED_RPM = 4500.0
+GENERIC_MAX_SPEED_RPM = 16000.0
+GENERIC_GEAR_RATIO = 9.0
+# Rotor inertia of a PM traction motor grows about linearly with its torque (0.05 kg m^2 for
+# 500 N m is typical of machines of this class).
+GENERIC_ROTOR_INERTIA_PER_NM = 1.0e-4
+
+# Loss shares of the reference PM unit, as fractions of its peak power at each term's
+# characteristic point. With them the motor + inverter map peaks at about 96.4 %, gives 91.7 %
+# at the corner point (peak torque at base speed) and about 90 % at 5-10 % load in the middle of
+# the speed range: the shape of published PM traction-unit maps and the 94-96 % peak of
+# PHYSICS.md section 2.
+LOSS_SHARE_COPPER_AT_PEAK_TORQUE = 0.085  # kc T_cap^2
+LOSS_SHARE_IRON_AT_BASE_SPEED = 0.003  # ki w_base
+LOSS_SHARE_WINDAGE_AT_MAX_SPEED = 0.03  # kw w_max^3
+LOSS_SHARE_CONSTANT = 0.0008  # C
+
+
+def scaled_loss_coefficients(
+    peak_power_w: float, peak_torque_nm: float, max_speed_radps: float
+) -> dict:
+    """Loss coefficients of a unit of this size scaled from the reference unit's loss shares.
+
+    Each loss term is a fixed share of peak power at its characteristic point, so a unit twice as
+    powerful loses twice as many watts at the same relative operating point.
+    """
+    base_speed = peak_power_w / peak_torque_nm
+    return {
+        "kc": LOSS_SHARE_COPPER_AT_PEAK_TORQUE * peak_power_w / peak_torque_nm**2,
+        "ki": LOSS_SHARE_IRON_AT_BASE_SPEED * peak_power_w / base_speed,
+        "kw": LOSS_SHARE_WINDAGE_AT_MAX_SPEED * peak_power_w / max_speed_radps**3,
+        "c_w": LOSS_SHARE_CONSTANT * peak_power_w,
+    }
+
+
+class CoefficientLoss:
+    """P_loss = kc T^2 + ki w + kw w^3 + C; C only while the inverter switches."""
+
+    def __init__(self, kc: float, ki: float, kw: float, c_w: float):
+        self.kc, self.ki, self.kw, self.c_w = kc, ki, kw, c_w
+
+    def __call__(self, torque_nm, speed_radps):
+        w = np.abs(speed_radps)
+        active = (w > 0.0) | (torque_nm != 0.0)
+        return self.kc * torque_nm * torque_nm + self.ki * w + self.kw * w**3 + self.c_w * active
+
+
+class MapLoss:
+    """Bilinear interpolation of a loss map over (speed, |torque|), clamped at the map's edges."""
+
+    def __init__(self, speed_radps, torque_nm, loss_w):
+        self.speed = np.asarray(speed_radps, float)
+        self.torque = np.asarray(torque_nm, float)
+        self.loss = np.asarray(loss_w, float)
+
+    @classmethod
+    def from_efficiency(cls, speed_radps, torque_nm, efficiency):
+        """Efficiency map -> loss map: loss = |T w| (1 - eta) / eta at each grid point.
+
+        Where T w = 0 (a zero row or column) efficiency says nothing about loss, so that point
+        takes the loss of its nearest neighbour with power flowing.
+        """
+        s = np.asarray(speed_radps, float)[:, None]
+        t = np.asarray(torque_nm, float)[None, :]
+        eta = np.asarray(efficiency, float)
+        loss = np.abs(s * t) * (1.0 - eta) / eta
+        if s[0, 0] == 0.0 and loss.shape[0] > 1:
+            loss[0, :] = loss[1, :]
+        if t[0, 0] == 0.0 and loss.shape[1] > 1:
+            loss[:, 0] = loss[:, 1]
+        return cls(speed_radps, torque_nm, loss)
+
+    def __call__(self, torque_nm, speed_radps):
+        w = np.clip(np.abs(speed_radps), self.speed[0], self.speed[-1])
+        t = np.clip(np.abs(torque_nm), self.torque[0], self.torque[-1])
+        i = np.clip(np.searchsorted(self.speed, w, side="right") - 1, 0, len(self.speed) - 2)
+        j = np.clip(np.searchsorted(self.torque, t, side="right") - 1, 0, len(self.torque) - 2)
+        fw = (w - self.speed[i]) / (self.speed[i + 1] - self.speed[i])
+        ft = (t - self.torque[j]) / (self.torque[j + 1] - self.torque[j])
+        m = self.loss
+        return (
+            m[i, j] * (1 - fw) * (1 - ft)
+            + m[i + 1, j] * fw * (1 - ft)
+            + m[i, j + 1] * (1 - fw) * ft
+            + m[i + 1, j + 1] * fw * ft
+        )
+
+
+@dataclass
+class Thermal:
+    """Lumped thermal model of a unit and its derate curve K_th(T)."""
+
+    capacity_j_per_k: float
+    resistance_k_per_w: float
+    initial_temperature_k: float
+    derate_start_k: float
+    derate_end_k: float
+
+    def derate(self, temperature_k):
+        """K_th: 1 below the derate start, falling linearly to 0 at the derate end."""
+        k = (self.derate_end_k - temperature_k) / (self.derate_end_k - self.derate_start_k)
+        return np.clip(k, 0.0, 1.0)
+
+    def step(self, temperature_k, loss_w, ambient_k, dt_s):
+        """Exact update of C dT/dt = P_loss - (T - T_amb)/R over dt with P_loss held."""
+        tau = self.capacity_j_per_k * self.resistance_k_per_w
+        t_inf = ambient_k + loss_w * self.resistance_k_per_w
+        return t_inf + (temperature_k - t_inf) * np.exp(-dt_s / tau)
+
+
+class DriveUnit:
+    """One drive unit on one axle, built from a validated ``drive_units[i]`` entry."""
+
+    def __init__(self, entry: dict, ambient_k: float):
+        self.entry = entry
+        self.axle = entry["axle"]
+        self.name = entry["name"]
+        self.peak_power_w = entry["peak_power_kw"] * 1e3
+        self.generic = entry["peak_torque_nm"] is None
+        base_speed = GENERIC_BASE_SPEED_RPM * RPM_TO_RADPS
+        self.peak_torque_nm = entry["peak_torque_nm"] or self.peak_power_w / base_speed
+        self.max_speed_radps = (entry["max_speed_rpm"] or GENERIC_MAX_SPEED_RPM) * RPM_TO_RADPS
+        self.gear_ratio = entry["gear_ratio"] or GENERIC_GEAR_RATIO
+        self.gamma = entry["gearbox_efficiency"]
+        self.phi = entry["gearbox_loss_coefficient"]
+        self.rated_voltage_v = entry["rated_voltage_v"]
+        self.rotor_inertia_kg_m2 = (
+            entry["rotor_inertia_kg_m2"]
+            if entry["rotor_inertia_kg_m2"] is not None
+            else GENERIC_ROTOR_INERTIA_PER_NM * self.peak_torque_nm
+        )
+        self.regen_peak_torque_nm = entry["regen_peak_torque_nm"] or self.peak_torque_nm
+        self.regen_peak_power_w = (entry["regen_peak_power_kw"] or entry["peak_power_kw"]) * 1e3
+        env = entry["torque_speed_envelope"]
+        self.envelope_table = (
+            None
+            if env is None
+            else (np.asarray(env["speed_rpm"]) * RPM_TO_RADPS, np.asarray(env["torque_nm"]))
+        )
+        self.loss = self._build_loss(entry["loss_model"])
+        th = entry["thermal"]
+        self.thermal = Thermal(
+            th["thermal_capacity_j_per_k"],
+            th["thermal_resistance_k_per_w"],
+            th["initial_temperature_k"] or ambient_k,
+            th["derate_start_k"],
+            th["derate_end_k"],
+        )
+        # Axle spin drag at full speed, and the gains from motor torque to effective axle torque.
+        self.drag_axle_nm = -self.gear_ratio * self.phi * self.peak_torque_nm
+        self.k_motoring = self.gear_ratio * self.gamma
+        self.k_generating = self.gear_ratio * (2.0 - self.gamma)
+
+    def _build_loss(self, lm: dict | None):
+        if lm is None or lm["kind"] == "coefficients":
+            c = lm or scaled_loss_coefficients(
+                self.peak_power_w, self.peak_torque_nm, self.max_speed_radps
+            )
+            return CoefficientLoss(c["kc"], c["ki"], c["kw"], c["c_w"])
+        speed = np.asarray(lm["speed_rpm"]) * RPM_TO_RADPS
+        if lm["kind"] == "efficiency_map":
+            return MapLoss.from_efficiency(speed, lm["torque_nm"], lm["efficiency"])
+        return MapLoss(speed, lm["torque_nm"], lm["loss_w"])
+
+    # -- envelopes (motor side) ---------------------------------------------------------------
+
+    def max_torque_nm(self, speed_radps, bus_voltage_v=None):
+        """Motoring envelope T_max(w) >= 0; zero at and above the maximum speed."""
+        w = np.abs(speed_radps)
+        if self.envelope_table is not None:
+            t = np.interp(w, *self.envelope_table, right=0.0)
+        else:
+            power = self.peak_power_w
+            if self.rated_voltage_v is not None and bus_voltage_v is not None:
+                power = power * np.minimum(1.0, bus_voltage_v / self.rated_voltage_v)
+            t = np.minimum(self.peak_torque_nm, power / np.maximum(w, 1e-9))
+        return np.where(w < self.max_speed_radps, t, 0.0)
+
+    def max_regen_torque_nm(self, speed_radps):
+        """Generating envelope as a magnitude (>= 0)."""
+        w = np.abs(speed_radps)
+        if self.envelope_table is not None and self.entry["regen_peak_torque_nm"] is None:
+            t = np.interp(w, *self.envelope_table, right=0.0)
+        else:
+            t = np.minimum(self.regen_peak_torque_nm, self.regen_peak_power_w / np.maximum(w, 1e-9))
+        return np.where(w < self.max_speed_radps, t, 0.0)
+
+    # -- gearbox -------------------------------------------------------------------------------
+
+    def effective_axle_torque(self, motor_torque_nm):
+        """u(T): axle torque beyond the spin drag."""
+        return np.where(
+            motor_torque_nm >= 0.0,
+            self.k_motoring * motor_torque_nm,
+            self.k_generating * motor_torque_nm,
+        )
+
+    def motor_torque(self, effective_axle_torque_nm):
+        """T(u), the inverse of :meth:`effective_axle_torque`."""
+        u = effective_axle_torque_nm
+        return np.where(u >= 0.0, u / self.k_motoring, u / self.k_generating)
+
+    def gearbox_loss_w(self, motor_torque_nm, motor_speed_radps, moving):
+        w = np.abs(motor_speed_radps)
+        return (1.0 - self.gamma) * np.abs(motor_torque_nm) * w + (
+            self.phi * self.peak_torque_nm * w * moving
+        )
+
+    def electrical_power_w(self, motor_torque_nm, motor_speed_radps):
+        """Electrical power drawn (negative when generating) and the motor+inverter loss."""
+        loss = self.loss(motor_torque_nm, motor_speed_radps)
+        return motor_torque_nm * motor_speed_radps + loss, loss

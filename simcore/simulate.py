@@ -1,0 +1,443 @@
+"""The forward-facing time-step simulation: driver -> PSC torque architecture -> drive units,
+friction brakes, tyres -> glider, with the battery and the units' thermal state.
+
+Each step holds torques and forces constant and evaluates every power at the step's mean speed
+``v_step = (v_k + v_k+1) / 2``, so that the work of the forces equals the change in kinetic
+energy exactly and the energy balance closes. When the driver's demand is feasible the step is
+explicit; when a limit binds, the step is solved by fixed-point iteration on its acceleration
+(the limits depend on it through load transfer and speed).
+
+The controller chain (PHYSICS.md section 4):
+
+1. pedal map: request = pedal^n x ideal total envelope (sum of the axle envelopes);
+2. limits on the total: thermal derate K_th per unit, chassis (adhesion per axle), BMS power;
+3. distribution by the strategy; 4. per-axle limits with re-allocation to the other axle;
+5. regen: available regen = K_SoC K_v x regen envelope; friction brakes take the balance;
+6. the driver: deadbeat feed-forward on the next reference sample plus PI on the speed error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .cycles import Cycle
+from .strategies import AxleLimits, StepContext, Strategy, reallocate
+from .vehicle import Vehicle
+
+ACCEL_GUESS_LIMIT_MPS2 = 12.0  # bound on the first guess of an infeasible step's acceleration
+MAX_ITERATIONS = 12
+ACCEL_TOLERANCE_MPS2 = 1e-9
+
+SERIES = (
+    "speed_mps",  # n samples
+    "distance_m",
+    "soc",
+    "temperature_front_k",
+    "temperature_rear_k",
+)
+STEP_SERIES = (
+    "step_speed_mps",
+    "accel_mps2",
+    "pedal",
+    "brake",
+    "motor_torque_front_nm",
+    "motor_torque_rear_nm",
+    "motor_speed_front_radps",
+    "motor_speed_rear_radps",
+    "axle_torque_front_nm",
+    "axle_torque_rear_nm",
+    "friction_force_front_n",
+    "friction_force_rear_n",
+    "normal_load_front_n",
+    "normal_load_rear_n",
+    "road_load_n",
+    "grade_force_n",
+    "electrical_power_front_w",
+    "electrical_power_rear_w",
+    "motor_loss_front_w",
+    "motor_loss_rear_w",
+    "gearbox_loss_front_w",
+    "gearbox_loss_rear_w",
+    "battery_power_w",
+    "battery_current_a",
+    "battery_voltage_v",
+    "battery_ocv_v",
+    "battery_discharge_limit_w",
+    "battery_charge_limit_w",
+    "drive_envelope_front_nm",
+    "drive_envelope_rear_nm",
+    "regen_envelope_front_nm",
+    "regen_envelope_rear_nm",
+    "derate_front",
+    "derate_rear",
+)
+
+
+@dataclass
+class SimResult:
+    """Raw arrays of one run. Samples (length n) and per-step values (length n - 1)."""
+
+    vehicle: Vehicle
+    cycle: Cycle
+    strategy: str
+    regen: bool
+    time_s: np.ndarray
+    reference_mps: np.ndarray
+    series: dict = field(repr=False)
+    n_steps: int = 0  # steps actually run (a procedure may stop early)
+
+    def __getattr__(self, name):
+        try:
+            return self.__dict__["series"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    @property
+    def dt_s(self) -> np.ndarray:
+        return np.diff(self.time_s)
+
+    def energies_j(self) -> dict:
+        """The terms of the energy balance over the run, in joules (all >= 0 but ``battery``)."""
+        dt = self.dt_s
+        w_wheel = self.step_speed_mps / self.vehicle.radius_m
+        axle_power = (self.axle_torque_front_nm + self.axle_torque_rear_nm) * w_wheel
+        # per-axle split into traction and regenerated work (an axle's spin drag counts as regen
+        # on that axle only if the axle as a whole absorbs power)
+        pf = self.axle_torque_front_nm * w_wheel
+        pr = self.axle_torque_rear_nm * w_wheel
+        traction = np.sum((np.maximum(pf, 0) + np.maximum(pr, 0)) * dt)
+        regen = -np.sum((np.minimum(pf, 0) + np.minimum(pr, 0)) * dt)
+        friction = np.sum(
+            (self.friction_force_front_n + self.friction_force_rear_n) * self.step_speed_mps * dt
+        )
+        v = self.speed_mps
+        m_eff = self.vehicle.effective_mass_kg
+        return {
+            "battery": float(np.sum(self.battery_power_w * dt)),
+            "battery_internal_loss": float(
+                np.sum(self.battery_current_a**2 * self.vehicle.battery.resistance_ohm * dt)
+            ),
+            "wheel_traction": float(traction),
+            "wheel_regen": float(regen),
+            "wheel_net": float(np.sum(axle_power * dt)),
+            "motor_loss": float(np.sum((self.motor_loss_front_w + self.motor_loss_rear_w) * dt)),
+            "gearbox_loss": float(
+                np.sum((self.gearbox_loss_front_w + self.gearbox_loss_rear_w) * dt)
+            ),
+            "friction_brake": float(friction),
+            "auxiliary": float(self.vehicle.battery.auxiliary_load_w * np.sum(dt)),
+            "kinetic_change": float(0.5 * m_eff * (v[-1] ** 2 - v[0] ** 2)),
+            "road_load": float(np.sum(self.road_load_n * self.step_speed_mps * dt)),
+            "grade": float(np.sum(self.grade_force_n * self.step_speed_mps * dt)),
+        }
+
+
+def _soc_derate(soc: float, d: dict) -> float:
+    lo, hi = d["full_below_soc"], d["zero_at_soc"]
+    return min(1.0, max(0.0, (hi - soc) / (hi - lo)))
+
+
+def _speed_derate(v: float, d: dict) -> float:
+    lo, hi = d["zero_below_mps"], d["full_above_mps"]
+    return min(1.0, max(0.0, (v - lo) / (hi - lo)))
+
+
+def _solve_increasing(f, lo: float, hi: float, target: float, tol: float = 0.5) -> float:
+    """x in [lo, hi] with f(x) = target for increasing f, f(lo) <= target < f(hi) (Illinois)."""
+    f_lo, f_hi = f(lo) - target, f(hi) - target
+    side = 0
+    x = lo
+    for _ in range(60):
+        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+        fx = f(x) - target
+        if abs(fx) < tol or hi - lo < 1e-9:
+            break
+        if fx > 0:
+            hi, f_hi = x, fx
+            if side == -1:
+                f_lo *= 0.5
+            side = -1
+        else:
+            lo, f_lo = x, fx
+            if side == 1:
+                f_hi *= 0.5
+            side = 1
+    # stay on the feasible side
+    return x if f(x) <= target + tol else lo
+
+
+class _Unit:
+    """Per-step view of one axle's unit, or a null unit where the axle has none."""
+
+    def __init__(self, unit):
+        self.unit = unit
+
+    def electrical(self, u: float, w: float, moving: float):
+        """Motor torque, electrical power, motor loss and gearbox loss for effective torque u."""
+        unit = self.unit
+        if unit is None:
+            return 0.0, 0.0, 0.0, 0.0
+        t = float(unit.motor_torque(u))
+        p, loss = unit.electrical_power_w(t, w)
+        return t, float(p), float(loss), float(unit.gearbox_loss_w(t, w, moving))
+
+
+def simulate(
+    vehicle: Vehicle,
+    cycle: Cycle,
+    strategy: Strategy,
+    regen: bool = True,
+    stop=None,
+) -> SimResult:
+    """Run ``vehicle`` over ``cycle`` with ``strategy``.
+
+    ``stop(k, speed_mps, distance_m)`` may end the run early: it is called after each step with
+    the sample index reached, and the run ends when it returns True.
+    """
+    t = cycle.time_s
+    vref = cycle.speed_mps
+    grade_arr = cycle.grade if np.any(cycle.grade) else np.full(t.size, vehicle.default_grade)
+    n = t.size
+    s = {name: np.zeros(n) for name in SERIES}
+    s.update({name: np.zeros(n - 1) for name in STEP_SERIES})
+    ctl = vehicle.controller
+    bat = vehicle.battery
+    r = vehicle.radius_m
+    m_eff = vehicle.effective_mass_kg
+    mu = vehicle.mu
+    mu_brake = vehicle.mu * vehicle.abs_utilisation
+    uf, ur = vehicle.front, vehicle.rear
+    units = (_Unit(uf), _Unit(ur))
+    g_f = uf.gear_ratio if uf else 0.0
+    g_r = ur.gear_ratio if ur else 0.0
+    drag_f = uf.drag_axle_nm if uf else 0.0
+    drag_r = ur.drag_axle_nm if ur else 0.0
+    kp = ctl["driver"]["kp_n_per_mps"]
+    ki = ctl["driver"]["ki_n_per_m"]
+    pedal_n = ctl["pedal_exponent"]
+    sf = ctl["reallocation_safety_factor"]
+    soc_derate, speed_derate = ctl["regen_soc_derate"], ctl["regen_speed_derate"]
+    brake_front_share = vehicle.brake_front_share
+    brake_cap_f = vehicle.brake_axle_max_force_n["front"]
+    brake_cap_r = vehicle.brake_axle_max_force_n["rear"]
+    brake_max_torque = vehicle.brake_max_force_n * r
+    aux = bat.auxiliary_load_w
+    strategy.start(vehicle, n - 1)
+
+    v = float(vref[0])
+    x = 0.0
+    soc = bat.initial_soc
+    temp_f = uf.thermal.initial_temperature_k if uf else vehicle.ambient_k
+    temp_r = ur.thermal.initial_temperature_k if ur else vehicle.ambient_k
+    integral = 0.0
+    brake_prev = 0.0
+    bus_v = bat.ocv_v_at(soc)
+    s["speed_mps"][0], s["soc"][0] = v, soc
+    s["temperature_front_k"][0], s["temperature_rear_k"][0] = temp_f, temp_r
+    steps_run = n - 1
+
+    for k in range(n - 1):
+        dt = float(t[k + 1] - t[k])
+        grade = float(grade_arr[k])
+        v_target = float(vref[k + 1])
+        err = float(vref[k]) - v
+        a_ff = (v_target - v) / dt
+        v_ff = 0.5 * (v + v_target)
+        fzf, fzr = vehicle.normal_loads_n(a_ff, v_ff, grade)
+        f_grade = float(vehicle.grade_force_n(grade))
+        f_ff = m_eff * a_ff + float(vehicle.road_load_n(v_ff, fzf, fzr)) + f_grade
+        f_req = f_ff + kp * err + ki * integral
+        tau_req = f_req * r
+
+        ocv = float(bat.ocv_v_at(soc))
+        p_dis_lim, p_chg_lim = (float(p) for p in bat.power_limits_w(soc, ocv))
+        k_th_f = float(uf.thermal.derate(temp_f)) if uf else 0.0
+        k_th_r = float(ur.thermal.derate(temp_r)) if ur else 0.0
+        k_soc = _soc_derate(soc, soc_derate)
+
+        a_est = min(max(a_ff, -ACCEL_GUESS_LIMIT_MPS2), ACCEL_GUESS_LIMIT_MPS2)
+        for _ in range(MAX_ITERATIONS):
+            v_step = max(v + 0.5 * a_est * dt, 0.0)
+            w_wheel = v_step / r
+            w_f, w_r = g_f * w_wheel, g_r * w_wheel
+            moving = math.tanh(4.0 * v_step)
+            ctx = StepContext(k, dt, v_step, w_f, w_r, moving)
+            d_f, d_r = drag_f * moving, drag_r * moving
+            env_f = float(uf.max_torque_nm(w_f, bus_v)) if uf else 0.0
+            env_r = float(ur.max_torque_nm(w_r, bus_v)) if ur else 0.0
+            reg_f = float(uf.max_regen_torque_nm(w_f)) if uf else 0.0
+            reg_r = float(ur.max_regen_torque_nm(w_r)) if ur else 0.0
+            hi_f_ideal = uf.k_motoring * env_f if uf else 0.0
+            hi_r_ideal = ur.k_motoring * env_r if ur else 0.0
+            fzf, fzr = (float(z) for z in vehicle.normal_loads_n(a_est, v_step, grade))
+            adh_f = mu * max(fzf, 0.0) * r if uf else 0.0
+            adh_r = mu * max(fzr, 0.0) * r if ur else 0.0
+            sum_d = d_f + d_r
+            fric_f = fric_r = 0.0
+            pedal = brake = 0.0
+
+            def apply(u_front, u_rear, w_f=w_f, w_r=w_r, moving=moving):
+                return (
+                    units[0].electrical(u_front, w_f, moving),
+                    units[1].electrical(u_rear, w_r, moving),
+                )
+
+            if tau_req >= sum_d:
+                # 1. pedal map on the ideal envelope
+                ideal = hi_f_ideal + hi_r_ideal
+                pedal = min(1.0, (tau_req - sum_d) / ideal) if ideal > 0 else 0.0
+                pedal = pedal ** (1.0 / pedal_n) if pedal_n != 1.0 else pedal
+                request = pedal**pedal_n * ideal
+                # 2. limits on the total: thermal, chassis; 4. per-axle limits
+                lim = AxleLimits(
+                    0.0,
+                    max(min(k_th_f * hi_f_ideal, adh_f - d_f), 0.0),
+                    0.0,
+                    max(min(k_th_r * hi_r_ideal, adh_r - d_r), 0.0),
+                )
+                total = min(request, lim.hi_front + lim.hi_rear)
+
+                def distribute(u_total, lim=lim, ctx=ctx):
+                    return reallocate(*strategy.split_drive(u_total, lim, ctx), lim, sf)
+
+                u_f, u_r = distribute(total)
+                ef, er = apply(u_f, u_r)
+                budget = p_dis_lim - aux
+                if ef[1] + er[1] > budget:
+                    # 2. BMS: the largest total the battery can supply under this strategy
+
+                    def power(u_total):
+                        a, b = apply(*distribute(u_total))
+                        return a[1] + b[1]
+
+                    if power(0.0) >= budget:
+                        total = 0.0
+                    else:
+                        total = _solve_increasing(power, 0.0, total, budget)
+                    u_f, u_r = distribute(total)
+                    ef, er = apply(u_f, u_r)
+            else:
+                demand = sum_d - tau_req  # braking torque beyond the spin drag (> 0)
+                brake = min(1.0, demand / brake_max_torque)
+                if vehicle.brake_build_up_s > 0:
+                    brake = min(brake, brake_prev + dt / vehicle.brake_build_up_s)
+                demand = brake * brake_max_torque
+                u_f = u_r = 0.0
+                # axle braking capacity under ABS, less the drag already braking that axle
+                cap_f = mu_brake * max(fzf, 0.0) * r + d_f
+                cap_r = mu_brake * max(fzr, 0.0) * r + d_r
+                if regen:
+                    k_v = _speed_derate(v_step, speed_derate)
+                    lim = AxleLimits(
+                        -max(min(k_th_f * k_soc * k_v * uf.k_generating * reg_f, cap_f), 0.0)
+                        if uf
+                        else 0.0,
+                        0.0,
+                        -max(min(k_th_r * k_soc * k_v * ur.k_generating * reg_r, cap_r), 0.0)
+                        if ur
+                        else 0.0,
+                        0.0,
+                    )
+                    total = -min(demand, -(lim.lo_front + lim.lo_rear))
+
+                    def distribute(u_total, lim=lim, ctx=ctx):
+                        return reallocate(*strategy.split_regen(u_total, lim, ctx), lim, sf)
+
+                    u_f, u_r = distribute(total)
+                    ef, er = apply(u_f, u_r)
+                    floor = -(p_chg_lim + aux)
+                    if ef[1] + er[1] < floor:
+
+                        def charge(u_total):
+                            a, b = apply(*distribute(-u_total))
+                            return -(a[1] + b[1])
+
+                        total = -_solve_increasing(charge, 0.0, -total, -floor)
+                        u_f, u_r = distribute(total)
+                        ef, er = apply(u_f, u_r)
+                else:
+                    ef, er = apply(0.0, 0.0)
+                # 5. friction brakes take the balance, aiming at the brake-force distribution
+                friction = max(demand + u_f + u_r, 0.0) / r
+                regen_f, regen_r = -u_f / r, -u_r / r
+                total_brake = friction + regen_f + regen_r
+                fric_f = min(max(brake_front_share * total_brake - regen_f, 0.0), friction)
+                fric_r = friction - fric_f
+                # ABS: hold each axle at its adhesion limit; the other axle takes what it can
+                room_f = max(min(cap_f / r - regen_f, brake_cap_f), 0.0)
+                room_r = max(min(cap_r / r - regen_r, brake_cap_r), 0.0)
+                if fric_f > room_f:
+                    fric_r += fric_f - room_f
+                    fric_f = room_f
+                if fric_r > room_r:
+                    fric_f = min(fric_f + fric_r - room_r, room_f)
+                    fric_r = room_r
+
+            tau_f = u_f + d_f
+            tau_r = u_r + d_r
+            f_road = float(vehicle.road_load_n(v_step, fzf, fzr))
+            f_wheels = (tau_f + tau_r) / r - fric_f - fric_r
+            a = (f_wheels - f_road - f_grade) / m_eff
+            if v + a * dt < 0.0 and fric_f + fric_r > 0.0:
+                # the brakes stop the vehicle within the step: only the force that stops it
+                excess = min(-(v + a * dt) / dt * m_eff, fric_f + fric_r)
+                scale = 1.0 - excess / (fric_f + fric_r)
+                fric_f *= scale
+                fric_r *= scale
+                a = ((tau_f + tau_r) / r - fric_f - fric_r - f_road - f_grade) / m_eff
+            if abs(a - a_est) < ACCEL_TOLERANCE_MPS2:
+                break
+            a_est = a
+
+        (tq_f, p_f, ml_f, gl_f), (tq_r, p_r, ml_r, gl_r) = ef, er
+        p_batt = p_f + p_r + aux
+        current = float(bat.current_a(p_batt, ocv))
+        v_next = max(v + a * dt, 0.0)
+        x += v_step * dt
+        soc -= current * dt / bat.capacity_as
+        bus_v = ocv - current * bat.resistance_ohm
+        if uf:
+            temp_f = float(uf.thermal.step(temp_f, ml_f, vehicle.ambient_k, dt))
+        if ur:
+            temp_r = float(ur.thermal.step(temp_r, ml_r, vehicle.ambient_k, dt))
+        saturated = pedal >= 1.0 or brake >= 1.0 or abs(a - a_ff) > 1e-6
+        if not saturated:
+            integral += err * dt
+        brake_prev = brake
+        strategy.commit(ctx, p_f, p_r)
+
+        row = (
+            v_step, a, pedal, brake, tq_f, tq_r, w_f, w_r, tau_f, tau_r, fric_f, fric_r,
+            fzf, fzr, f_road, f_grade, p_f, p_r, ml_f, ml_r, gl_f, gl_r, p_batt, current,
+            bus_v, ocv, p_dis_lim, p_chg_lim, env_f, env_r, reg_f, reg_r, k_th_f, k_th_r,
+        )  # fmt: skip
+        for name, value in zip(STEP_SERIES, row):
+            s[name][k] = value
+        v = v_next
+        s["speed_mps"][k + 1] = v
+        s["distance_m"][k + 1] = x
+        s["soc"][k + 1] = soc
+        s["temperature_front_k"][k + 1] = temp_f
+        s["temperature_rear_k"][k + 1] = temp_r
+        if stop is not None and stop(k + 1, v, x):
+            steps_run = k + 1
+            break
+
+    time_s = t[: steps_run + 1]
+    for name in SERIES:
+        s[name] = s[name][: steps_run + 1]
+    for name in STEP_SERIES:
+        s[name] = s[name][:steps_run]
+    return SimResult(
+        vehicle=vehicle,
+        cycle=cycle,
+        strategy=strategy.name,
+        regen=regen,
+        time_s=time_s,
+        reference_mps=vref[: steps_run + 1],
+        series=s,
+        n_steps=steps_run,
+    )
