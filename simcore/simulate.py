@@ -153,7 +153,7 @@ def _solve_increasing(f, lo: float, hi: float, target: float, tol: float = 0.5) 
     for _ in range(60):
         x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
         fx = f(x) - target
-        if abs(fx) < tol or hi - lo < 1e-9:
+        if -tol < fx <= 0.0 or hi - lo < 1e-9:
             break
         if fx > 0:
             hi, f_hi = x, fx
@@ -165,8 +165,8 @@ def _solve_increasing(f, lo: float, hi: float, target: float, tol: float = 0.5) 
             if side == 1:
                 f_hi *= 0.5
             side = 1
-    # stay on the feasible side
-    return x if f(x) <= target + tol else lo
+    # stay on the feasible side: lo always is
+    return x if fx <= 0.0 else lo
 
 
 class _Unit:
