@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from django.db import transaction
+from django.utils import timezone
 
 from evstudy.sync import sync_row
 from simcore.cycles import BUILTIN_CYCLES, load_cycle_csv
@@ -29,6 +30,7 @@ from tradestudy.models import (
     RiskMatrix,
     RiskRating,
     Run,
+    Study,
     TradeOffCriterion,
     TradeOffMatrix,
     TradeOffScore,
@@ -40,7 +42,7 @@ from tradestudy.spec_fields import SpecFragmentModel
 # Architectures <-> vehicle-spec/1
 
 
-def _library_row(
+def library_row(
     model: type[SpecFragmentModel], fragment: dict, label: str | None = None
 ) -> SpecFragmentModel:
     """The library row whose spec fragment equals ``fragment``; created if there is none.
@@ -90,14 +92,14 @@ def architecture_from_spec(
     """
     parse_spec(document)
     name = document["name"]
-    body = _library_row(VehicleBody, document["body"], label=name)
+    body = library_row(VehicleBody, document["body"], label=name)
     battery = None
     if "battery" in document and document["battery"] is not None:
-        battery = _library_row(Battery, document["battery"], label=f"{name} battery")
+        battery = library_row(Battery, document["battery"], label=f"{name} battery")
     units: dict[str, DriveUnit] = {}
     for item in document["drive_units"]:
         fragment = {k: v for k, v in item.items() if k != "axle"}
-        units[item["axle"]] = _library_row(DriveUnit, fragment)
+        units[item["axle"]] = library_row(DriveUnit, fragment)
     axles = [item["axle"] for item in document["drive_units"]]
     order = (
         DriveUnitOrder.REAR_FIRST
@@ -376,3 +378,131 @@ def load_trade_off_matrix(
             )
             writes += created or changed
     return writes
+
+
+# ---------------------------------------------------------------------------------------------
+# Studies and runs (executed in-process; the job pipeline calls the same functions)
+
+
+def study_combinations(study: Study) -> list[tuple[Architecture, str, str, bool | None]]:
+    """(architecture, test, strategy, regen) of every run the study asks for.
+
+    An empty strategy list means each spec's own strategy (""), an empty regen list each
+    spec's own setting (None).
+    """
+    strategies = list(study.strategies) or [""]
+    regen_options = list(study.regen_options) or [None]
+    return [
+        (arch, test, strategy, regen)
+        for arch in study.architectures.order_by("name")
+        for test in study.tests
+        for strategy in strategies
+        for regen in regen_options
+    ]
+
+
+def simcore_version() -> str:
+    import simcore
+
+    return getattr(simcore, "__version__", "")
+
+
+def queue_run(
+    architecture: Architecture,
+    test: str,
+    strategy: str = "",
+    regen: bool | None = None,
+    study: Study | None = None,
+) -> Run:
+    """A queued run with the architecture's spec frozen as it is now."""
+    run = Run(
+        study=study,
+        architecture=architecture,
+        test=test,
+        strategy=strategy,
+        regen=regen,
+        spec=architecture.to_spec(),
+        simcore_version=simcore_version(),
+    )
+    run.full_clean()
+    run.save()
+    return run
+
+
+def execute_run(run_id: Any) -> Run:
+    """Claim a queued run, simulate it with simcore, store results or the error.
+
+    The claim is a conditional UPDATE so two workers never run the same row; a run that is
+    not queued any more is returned untouched.
+    """
+    import simcore
+
+    claimed = Run.objects.filter(id=run_id, status=RunStatus.QUEUED).update(
+        status=RunStatus.RUNNING, started_at=timezone.now(), progress=0
+    )
+    run = Run.objects.get(id=run_id)
+    if not claimed:
+        return run
+    try:
+        spec = parse_spec(run.spec)
+        results = simcore.run_test(spec, run.test, strategy=run.strategy or None, regen=run.regen)
+    except simcore.SimcoreInputError as exc:
+        run.status, run.error = RunStatus.FAILED, str(exc)
+    except Exception as exc:  # a simulation bug must fail this run, not the whole study
+        run.status, run.error = RunStatus.FAILED, f"{exc.__class__.__name__}: {exc}"
+    else:
+        run.status, run.results, run.progress = RunStatus.SUCCEEDED, results, 100
+    run.finished_at = timezone.now()
+    run.save(update_fields=["status", "error", "results", "progress", "finished_at"])
+    return run
+
+
+def current_run(
+    architecture: Architecture, test: str, strategy: str, regen: bool | None
+) -> Run | None:
+    """A succeeded run of exactly this spec and simcore version, if there is one."""
+    spec = architecture.to_spec()
+    version = simcore_version()
+    runs = Run.objects.filter(
+        architecture=architecture,
+        test=test,
+        strategy=strategy,
+        regen=regen,
+        status=RunStatus.SUCCEEDED,
+        simcore_version=version,
+    ).order_by("-finished_at")
+    return next((run for run in runs if run.spec == spec), None)
+
+
+def run_study_inline(study: Study, *, force: bool = False) -> tuple[int, int, int]:
+    """Run every combination of a study in this process; return (ran, failed, reused).
+
+    Without ``force`` a combination that already has a current succeeded run is not re-run.
+    """
+    ran = failed = reused = 0
+    for architecture, test, strategy, regen in study_combinations(study):
+        if not force and current_run(architecture, test, strategy, regen) is not None:
+            reused += 1
+            continue
+        run = execute_run(queue_run(architecture, test, strategy, regen, study=study).id)
+        ran += 1
+        failed += run.status == RunStatus.FAILED
+    return ran, failed, reused
+
+
+def load_study(data: dict, architectures: dict[str, Architecture]) -> Study:
+    """Create or update a study definition (not its runs) from fixture data."""
+    study, _, _ = sync_row(
+        Study,
+        {"name": data["name"]},
+        {
+            "description": data.get("description", ""),
+            "tests": data["tests"],
+            "strategies": data.get("strategies", []),
+            "regen_options": data.get("regen_options", []),
+        },
+    )
+    wanted = {architectures[key].pk for key in data["architectures"]}
+    if set(study.architectures.values_list("pk", flat=True)) != wanted:
+        study.architectures.set(wanted)
+    return study

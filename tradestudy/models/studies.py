@@ -9,9 +9,11 @@ from __future__ import annotations
 import uuid
 
 from django.conf import settings
+from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
+from simcore.spec import STRATEGIES
 from tradestudy.choices import STRATEGY_CHOICES, RunStatus, SimTest
 
 from .architecture import Architecture
@@ -41,6 +43,18 @@ class Study(models.Model):
 
     def __str__(self) -> str:
         return self.name
+
+    def clean(self) -> None:
+        super().clean()
+        tests = self.tests if isinstance(self.tests, list) else None
+        if tests is None or any(t not in SimTest.values for t in tests):
+            raise ValidationError({"tests": f"must be a list of {', '.join(SimTest.values)}"})
+        strategies = self.strategies if isinstance(self.strategies, list) else None
+        if strategies is None or any(s not in STRATEGIES for s in strategies):
+            raise ValidationError({"strategies": f"must be a list of {', '.join(STRATEGIES)}"})
+        regen = self.regen_options if isinstance(self.regen_options, list) else None
+        if regen is None or any(not isinstance(r, bool) for r in regen):
+            raise ValidationError({"regen_options": "must be a list of true/false"})
 
 
 class Run(models.Model):

@@ -1,0 +1,38 @@
+"""``manage.py run_reference_study``: run the reference studies in this process through simcore.
+
+Runs that already succeeded for the same spec and simcore version are kept, so a second call
+only runs what is new; ``--force`` runs everything again.
+"""
+
+from django.core.management.base import BaseCommand, CommandError
+
+from tradestudy.models import Study
+from tradestudy.services import run_study_inline
+
+REFERENCE_STUDIES = ("Reference study", "Strategy comparison, AWD candidates")
+
+
+class Command(BaseCommand):
+    help = "Run the reference studies (load_reference_data first) and store their runs."
+
+    def add_arguments(self, parser):
+        parser.add_argument("--force", action="store_true", help="re-run every combination")
+        parser.add_argument(
+            "--study", action="append", dest="studies", help="study name (repeatable)"
+        )
+
+    def handle(self, *args, force: bool, studies: list[str] | None, **options):
+        import simcore
+
+        if not callable(getattr(simcore, "run_test", None)):
+            raise CommandError("simcore does not provide run_test(spec, test, ...) yet")
+        names = studies or list(REFERENCE_STUDIES)
+        for name in names:
+            study = Study.objects.filter(name=name).first()
+            if study is None:
+                raise CommandError(f"no study named {name!r}; run load_reference_data first")
+            ran, failed, reused = run_study_inline(study, force=force)
+            self.stdout.write(f"{name}: {ran} run, {failed} failed, {reused} already current")
+            if failed:
+                for run in study.runs.filter(status="failed").order_by("created_at")[:5]:
+                    self.stderr.write(f"  {run.architecture} / {run.test}: {run.error}")
