@@ -13,7 +13,8 @@ The controller chain (PHYSICS.md section 4):
 2. limits on the total: thermal derate K_th per unit, chassis (adhesion per axle), BMS power;
 3. distribution by the strategy; 4. per-axle limits with re-allocation to the other axle;
 5. regen: available regen = K_SoC K_v x regen envelope; friction brakes take the balance;
-6. the driver: deadbeat feed-forward on the next reference sample plus PI on the speed error.
+6. the driver: feed-forward of the reference acceleration (preview of the next sample) plus PI on
+   the speed error.
 """
 
 from __future__ import annotations
@@ -243,13 +244,17 @@ def simulate(
         dt = float(t[k + 1] - t[k])
         grade = float(grade_arr[k])
         v_target = float(vref[k + 1])
+        # 6. driver: feed-forward of the reference's own acceleration (the preview of the next
+        # sample) plus PI on the speed error. On the trace the error is zero and the vehicle
+        # follows the reference exactly; off it, the default proportional gain m_eff / dt closes
+        # the error within one step (a dynamometer driver aiming at the next trace point).
         err = float(vref[k]) - v
-        a_ff = (v_target - v) / dt
-        v_ff = 0.5 * (v + v_target)
+        gain = kp if kp is not None else m_eff / dt
+        a_ff = (v_target - float(vref[k])) / dt + (gain * err + ki * integral) / m_eff
+        v_ff = max(v + 0.5 * a_ff * dt, 0.0)
         fzf, fzr = vehicle.normal_loads_n(a_ff, v_ff, grade)
         f_grade = float(vehicle.grade_force_n(grade))
-        f_ff = m_eff * a_ff + float(vehicle.road_load_n(v_ff, fzf, fzr)) + f_grade
-        f_req = f_ff + kp * err + ki * integral
+        f_req = m_eff * a_ff + float(vehicle.road_load_n(v_ff, fzf, fzr)) + f_grade
         tau_req = f_req * r
 
         ocv = float(bat.ocv_v_at(soc))

@@ -189,8 +189,10 @@ CONTROLLER = {
     "reallocation_safety_factor": num(1.0, gt=0, le=1),
     "driver": obj(
         {
-            "kp_n_per_mps": num(2000.0, ge=0, doc="proportional gain on speed error"),
-            "ki_n_per_m": num(200.0, ge=0, doc="integral gain on speed error"),
+            "kp_n_per_mps": num(
+                None, ge=0, doc="proportional gain; default m_eff / dt: the error closes in a step"
+            ),
+            "ki_n_per_m": num(0.0, ge=0, doc="integral gain on the speed error"),
         },
     ),
 }
