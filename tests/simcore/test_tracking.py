@@ -37,3 +37,16 @@ def test_it_catches_up_after_a_miss():
     err = np.abs(res.speed_mps - res.reference_mps) * MPS_TO_MPH
     assert err.max() > 2.0
     assert err[-12:].max() < 0.01  # the last stop of the cycle
+
+
+def test_it_catches_up_without_overshoot_with_a_softer_driver():
+    # a driver with lag (proportional gain well below m_eff / dt) plus a small integral term
+    # closes a trace miss without overshooting the reference by more than 0.5 mph
+    doc = dict(reference_spec("lyriq_stock_rwd").document)
+    doc["drive_units"] = [dict(doc["drive_units"][0], peak_power_kw=60)]
+    doc["controller"] = dict(doc["controller"], driver={"kp_n_per_mps": 1500, "ki_n_per_m": 20})
+    res = simulate(Vehicle(parse_spec(doc)), builtin_cycle("us06"), make_strategy("FR"))
+    err = (res.speed_mps - res.reference_mps) * MPS_TO_MPH
+    assert err.min() < -2.0  # it misses the trace...
+    assert err.max() < 0.5  # ...and does not overshoot it catching up
+    assert np.abs(err[-12:]).max() < 0.2
