@@ -77,6 +77,10 @@ USE_TZ = True
 
 STATIC_URL = "static/"
 STATIC_ROOT = BASE_DIR / "staticfiles"
+# With DEBUG, serve static files from the apps without collectstatic; in production from
+# STATIC_ROOT (filled by collectstatic in the image build).
+WHITENOISE_USE_FINDERS = DEBUG
+WHITENOISE_AUTOREFRESH = DEBUG
 
 # Jobs: with REDIS_URL, Celery workers on any machine; without it, tasks run in the calling
 # process so the embedded default needs no broker.

@@ -75,11 +75,13 @@ class RiskRating(models.Model):
         ]
 
     def __str__(self) -> str:
-        return f"{self.risk_case} / {self.architecture}: RPN {self.rpn}"
+        return f"{self.risk_case} / {self.architecture}: RPN {self.rpn or '-'}"
 
     @property
-    def rpn(self) -> int:
-        """Risk priority number S x O x D."""
+    def rpn(self) -> int | None:
+        """Risk priority number S x O x D (None until all three are rated)."""
+        if None in (self.severity, self.occurrence, self.detection):
+            return None
         return self.severity * self.occurrence * self.detection
 
 
