@@ -33,5 +33,7 @@ class ChangeRecord(models.Model):
         return f"{self.object_repr} {self.action} by {self.changed_by_name or 'unknown'}"
 
     def summary(self) -> str:
-        """``field: old -> new`` lines."""
-        return "\n".join(f"{name}: {old!r} -> {new!r}" for name, (old, new) in self.changes.items())
+        """``field: old -> new`` lines, by field name (JSON columns do not keep key order)."""
+        return "\n".join(
+            f"{name}: {old!r} -> {new!r}" for name, (old, new) in sorted(self.changes.items())
+        )
