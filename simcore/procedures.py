@@ -12,6 +12,7 @@ import numpy as np
 
 from .cycles import BUILTIN_CYCLES, Cycle, builtin_cycle, trace_from_points
 from .errors import SimcoreInputError
+from .optimal import run_global_optimum
 from .simulate import SimResult, simulate
 from .spec import VehicleSpec
 from .strategies import make_strategy
@@ -133,7 +134,12 @@ def energy_figures(res: SimResult) -> dict:
 
 
 def energy_cycle(vehicle: Vehicle, strategy: str, regen: bool, cycle: Cycle) -> dict:
-    res = simulate(vehicle, cycle, make_strategy(strategy), regen)
+    """Run an energy cycle; GO (non-causal) plans its split over the whole cycle first."""
+    strat = make_strategy(strategy)
+    if strat.causal:
+        res = simulate(vehicle, cycle, strat, regen)
+    else:
+        res = run_global_optimum(vehicle, cycle, regen)
     return {**energy_figures(res), "result": res}
 
 
@@ -172,6 +178,11 @@ def run_test(
         make_strategy(strategy)  # fail early on an unknown strategy
     except ValueError as exc:
         raise SimcoreInputError(str(exc)) from None
+    if not make_strategy(strategy).causal and test in (*PERFORMANCE_TESTS, ALL):
+        raise SimcoreInputError(
+            f"strategy {strategy} is the non-causal whole-cycle optimum and applies to energy "
+            f"cycles only ({', '.join((*ENERGY_TESTS, 'range'))}), not {test!r}"
+        )
     if test == ALL:
         out = {}
         for name in (*PERFORMANCE_TESTS, *ENERGY_TESTS):

@@ -221,7 +221,6 @@ def simulate(
     pedal_n = ctl["pedal_exponent"]
     sf = ctl["reallocation_safety_factor"]
     soc_derate, speed_derate = ctl["regen_soc_derate"], ctl["regen_speed_derate"]
-    brake_front_share = vehicle.brake_front_share
     brake_cap_f = vehicle.brake_axle_max_force_n["front"]
     brake_cap_r = vehicle.brake_axle_max_force_n["rear"]
     brake_max_torque = vehicle.brake_max_force_n * r
@@ -330,6 +329,7 @@ def simulate(
                 if vehicle.brake_build_up_s > 0:
                     brake = min(brake, brake_prev + dt / vehicle.brake_build_up_s)
                 demand = brake * brake_max_torque
+                ctx.brake_demand_n = demand / r
                 u_f = u_r = 0.0
                 # axle braking capacity under ABS, less the drag already braking that axle
                 cap_f = mu_brake * max(fzf, 0.0) * r + d_f
@@ -365,21 +365,15 @@ def simulate(
                         ef, er = apply(u_f, u_r)
                 else:
                     ef, er = apply(0.0, 0.0)
-                # 5. friction brakes take the balance, aiming at the brake-force distribution
+                # 5. friction brakes take the balance, placed by the strategy (by default aiming
+                # at the brake-force distribution, ABS holding each axle at its adhesion limit)
                 friction = max(demand + u_f + u_r, 0.0) / r
                 regen_f, regen_r = -u_f / r, -u_r / r
-                total_brake = friction + regen_f + regen_r
-                fric_f = min(max(brake_front_share * total_brake - regen_f, 0.0), friction)
-                fric_r = friction - fric_f
-                # ABS: hold each axle at its adhesion limit; the other axle takes what it can
                 room_f = max(min(cap_f / r - regen_f, brake_cap_f), 0.0)
                 room_r = max(min(cap_r / r - regen_r, brake_cap_r), 0.0)
-                if fric_f > room_f:
-                    fric_r += fric_f - room_f
-                    fric_f = room_f
-                if fric_r > room_r:
-                    fric_f = min(fric_f + fric_r - room_r, room_f)
-                    fric_r = room_r
+                fric_f, fric_r = strategy.friction_split(
+                    friction, regen_f, regen_r, room_f, room_r, ctx
+                )
 
             tau_f = u_f + d_f
             tau_r = u_r + d_r

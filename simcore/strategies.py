@@ -9,12 +9,34 @@ more than an axle's limit.
 
 Every strategy has a motoring role (``split_drive``, U >= 0) and a regenerative role
 (``split_regen``, U <= 0). A strategy with memory (PO) keeps it between ``start`` and the end of
-the run, updated through ``commit`` after each step.
+the run, updated through ``commit`` after each step. ``friction_split`` places the friction-brake
+force on the axles; the default aims at the spec's fixed brake-force distribution.
+
+The strategies (PHYSICS.md section 5):
+
+- FR, fixed ratio: the rear takes T_cap,r / (T_cap,f + T_cap,r) of the total.
+- TA, torque assist: rear first when motoring, front first in regen.
+- UO, unpenalised optimal: the split of least drive-unit + gearbox loss, from a 2-D table over
+  (wheel speed, total) built once per set of drive units (:mod:`simcore.optimal`).
+- PO, penalised optimal: least loss + lambda |P_i(t) - P_i(t-1)| summed over the units, solved
+  exactly each step; lambda is ``controller.po_lambda`` in W per W of power change.
+- POIR: PO when motoring; braking on the ideal braking-force distribution, regen by the front
+  unit only, friction the balance with the rear never above the ideal curve.
+- POTA: PO when motoring, TA in regen.
+- GO: the non-causal whole-cycle optimum of PO's cost (energy cycles only), a lower bound on the
+  penalised cost of every causal strategy; it is run by :func:`simcore.optimal.run_global_optimum`.
+
+In regen every strategy is handed the largest total the axles can take (regen maximised); UO and
+PO split it loss-optimally.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+from .optimal import UnitModel, build_uo_table, solve_split, split_interval
+from .units import GRAVITY_MPS2
 
 
 @dataclass
@@ -27,6 +49,7 @@ class StepContext:
     motor_speed_front_radps: float = 0.0
     motor_speed_rear_radps: float = 0.0
     moving: float = 0.0  # tanh(4 v): scales the spin drag and spin loss
+    brake_demand_n: float = 0.0  # braking force asked of regen + friction (braking steps)
 
 
 @dataclass
@@ -56,6 +79,34 @@ class Strategy:
 
     def commit(self, ctx: StepContext, power_front_w: float, power_rear_w: float) -> None:
         """Called once per step with the electrical powers that were applied."""
+
+    def friction_split(
+        self,
+        friction_n: float,
+        regen_front_n: float,
+        regen_rear_n: float,
+        room_front_n: float,
+        room_rear_n: float,
+        ctx: StepContext,
+    ) -> tuple[float, float]:
+        """Friction-brake force per axle (N) for a friction total ``friction_n``.
+
+        Default: aim the total braking force (regen + friction) at the spec's front share, then
+        ABS holds each axle within its room (adhesion less regen, disc capacity) and the other
+        axle takes what it can.
+        """
+        total_brake = friction_n + regen_front_n + regen_rear_n
+        fric_f = min(
+            max(self.vehicle.brake_front_share * total_brake - regen_front_n, 0.0), friction_n
+        )
+        fric_r = friction_n - fric_f
+        if fric_f > room_front_n:
+            fric_r += fric_f - room_front_n
+            fric_f = room_front_n
+        if fric_r > room_rear_n:
+            fric_f = min(fric_f + fric_r - room_rear_n, room_front_n)
+            fric_r = room_rear_n
+        return fric_f, fric_r
 
 
 class FixedRatio(Strategy):
@@ -90,6 +141,135 @@ class TorqueAssist(Strategy):
         return front, total - front
 
 
+class UnpenalisedOptimal(Strategy):
+    """UO: the least-loss split, interpolated from the vehicle's UO table and re-solved exactly
+    when the step's limits (derate, adhesion, bus voltage) exclude the table's split."""
+
+    name = "UO"
+
+    def start(self, vehicle, n_steps):
+        super().start(vehicle, n_steps)
+        self.table = build_uo_table(vehicle)
+        self.front_model = UnitModel(vehicle.front)
+        self.rear_model = UnitModel(vehicle.rear)
+        self.radius_m = vehicle.radius_m
+
+    def _split(self, total, lim, ctx):
+        lo, hi = split_interval(total, lim.lo_front, lim.hi_front, lim.lo_rear, lim.hi_rear)
+        if hi - lo <= 1e-12:
+            return lo, total - lo
+        u = self.table.front(ctx.speed_mps / self.radius_m, total)
+        if not lo <= u <= hi:
+            u = solve_split(
+                total, lo, hi, self.front_model, self.rear_model,
+                ctx.motor_speed_front_radps, ctx.motor_speed_rear_radps,
+            )  # fmt: skip
+        return u, total - u
+
+    split_drive = split_regen = _split
+
+
+class PenalisedOptimal(Strategy):
+    """PO: least loss + lambda |P_i(t) - P_i(t-1)| over both units, solved exactly each step from
+    the powers applied at the previous step (causal)."""
+
+    name = "PO"
+
+    def start(self, vehicle, n_steps):
+        super().start(vehicle, n_steps)
+        self.front_model = UnitModel(vehicle.front)
+        self.rear_model = UnitModel(vehicle.rear)
+        self.lam = float(vehicle.controller["po_lambda"])
+        self.prev_front_w = self.prev_rear_w = 0.0  # standing, inverters off
+
+    def _split(self, total, lim, ctx):
+        lo, hi = split_interval(total, lim.lo_front, lim.hi_front, lim.lo_rear, lim.hi_rear)
+        u = solve_split(
+            total, lo, hi, self.front_model, self.rear_model,
+            ctx.motor_speed_front_radps, ctx.motor_speed_rear_radps,
+            self.lam, self.prev_front_w, self.prev_rear_w,
+        )  # fmt: skip
+        return u, total - u
+
+    split_drive = split_regen = _split
+
+    def commit(self, ctx, power_front_w, power_rear_w):
+        self.prev_front_w = power_front_w
+        self.prev_rear_w = power_rear_w
+
+
+def ideal_front_braking_force_n(vehicle, total_n: float) -> float:
+    """Front force of the ideal braking-force distribution for a total braking force: both axles
+    at the same adhesion use, F_bf = m g z (b + h z) / L with z = F / (m g)."""
+    mg = vehicle.mass_kg * GRAVITY_MPS2
+    z = total_n / mg
+    return mg * z * (vehicle.cg_to_rear_m + vehicle.cg_height_m * z) / vehicle.wheelbase_m
+
+
+def ideal_rear_braking_force_n(vehicle, front_n: float) -> float:
+    """The rear force on the ideal curve for a front force (the inverse of PHYSICS.md's
+    F_bf(F_br) = (a - (2h/(m g)) F_br - sqrt(a^2 - (4 L h/(m g)) F_br)) / (2h/(m g)))."""
+    mg = vehicle.mass_kg * GRAVITY_MPS2
+    b, h, L = vehicle.cg_to_rear_m, vehicle.cg_height_m, vehicle.wheelbase_m
+    f = max(front_n, 0.0)
+    # deceleration (in g) at which the ideal front force is f; no load transfer when h = 0
+    z = (-b + math.sqrt(b * b + 4.0 * h * L * f / mg)) / (2.0 * h) if h > 0.0 else f * L / (mg * b)
+    return max(mg * z - f, 0.0)
+
+
+class PenalisedOptimalIdealRegen(PenalisedOptimal):
+    """POIR: PO when motoring; braking on the ideal braking-force distribution. Regen comes from
+    the front unit only, up to the ideal front force; the rear is braked by friction, never above
+    the ideal curve for the front force in use; friction adds the balance on each axle."""
+
+    name = "POIR"
+
+    def split_regen(self, total, lim, ctx):
+        target = (
+            -ideal_front_braking_force_n(self.vehicle, ctx.brake_demand_n) * self.vehicle.radius_m
+        )
+        return min(max(target, total, lim.lo_front), 0.0), 0.0
+
+    def friction_split(
+        self, friction_n, regen_front_n, regen_rear_n, room_front_n, room_rear_n, ctx
+    ):
+        v = self.vehicle
+        total = friction_n + regen_front_n + regen_rear_n
+        front = ideal_front_braking_force_n(v, total)
+        fric_f = min(max(front - regen_front_n, 0.0), room_front_n, friction_n)
+        rear_allowed = ideal_rear_braking_force_n(v, regen_front_n + fric_f) - regen_rear_n
+        fric_r = max(min(friction_n - fric_f, rear_allowed, room_rear_n), 0.0)
+        return fric_f, fric_r
+
+
+class PenalisedOptimalTorqueAssist(PenalisedOptimal):
+    """POTA: PO when motoring, TA in regen (front first, then rear)."""
+
+    name = "POTA"
+
+    split_regen = TorqueAssist.split_regen
+
+
+class GlobalOptimal(Strategy):
+    """GO: replays a split sequence planned over the whole cycle (non-causal); built and run by
+    :func:`simcore.optimal.run_global_optimum`, energy cycles only."""
+
+    name = "GO"
+    causal = False
+
+    def __init__(self, front_nm=None):
+        self.front_nm = front_nm  # planned front effective torque per step
+
+    def _split(self, total, lim, ctx):
+        if self.front_nm is None:
+            raise RuntimeError("GO needs a planned split: run it through run_global_optimum")
+        lo, hi = split_interval(total, lim.lo_front, lim.hi_front, lim.lo_rear, lim.hi_rear)
+        u = min(max(float(self.front_nm[ctx.k]), lo), hi)
+        return u, total - u
+
+    split_drive = split_regen = _split
+
+
 def reallocate(front: float, rear: float, lim: AxleLimits, safety_factor: float):
     """Clip each axle to its limits and move what one cannot deliver to the other, which takes it
     up to ``safety_factor`` times its own limit."""
@@ -108,7 +288,15 @@ def reallocate(front: float, rear: float, lim: AxleLimits, safety_factor: float)
     return front, rear
 
 
-STRATEGIES: dict[str, type[Strategy]] = {"FR": FixedRatio, "TA": TorqueAssist}
+STRATEGIES: dict[str, type[Strategy]] = {
+    "FR": FixedRatio,
+    "TA": TorqueAssist,
+    "UO": UnpenalisedOptimal,
+    "PO": PenalisedOptimal,
+    "POIR": PenalisedOptimalIdealRegen,
+    "POTA": PenalisedOptimalTorqueAssist,
+    "GO": GlobalOptimal,
+}
 
 
 def make_strategy(name: str) -> Strategy:
