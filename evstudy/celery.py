@@ -1,7 +1,8 @@
 """The Celery application; configured from Django settings (the CELERY_* names).
 
-Tasks live in each app's tasks.py and are found by autodiscovery. Without REDIS_URL the
-settings make every task run eagerly in the calling process.
+Tasks live in each app's tasks.py and are found by autodiscovery. Workers consume the
+``simulations`` queue: ``celery -A evstudy worker -Q simulations``. Without REDIS_URL no worker
+is needed: tradestudy.runner runs the same job functions in the web process.
 """
 
 import os

@@ -7,7 +7,17 @@ ALLOWED_HOSTS; a bad value stops start-up with a message naming the variable (ev
 
 from pathlib import Path
 
-from evstudy.env import env_bool, env_database, env_list, env_redis_url, env_secret_key
+from django.core.exceptions import ImproperlyConfigured
+
+from evstudy.env import (
+    env_bool,
+    env_database,
+    env_float,
+    env_int,
+    env_list,
+    env_redis_url,
+    env_secret_key,
+)
 
 BASE_DIR = Path(__file__).resolve().parent.parent
 
@@ -26,6 +36,7 @@ INSTALLED_APPS = [
     "django.contrib.staticfiles",
     "rest_framework",
     "drf_spectacular",
+    "evstudy.api",
     "tradestudy",
     "requirements_db",
 ]
@@ -82,24 +93,77 @@ STATIC_ROOT = BASE_DIR / "staticfiles"
 WHITENOISE_USE_FINDERS = DEBUG
 WHITENOISE_AUTOREFRESH = DEBUG
 
-# Jobs: with REDIS_URL, Celery workers on any machine; without it, tasks run in the calling
-# process so the embedded default needs no broker.
+# Jobs: with REDIS_URL, Celery workers on any machine take runs from the "simulations" queue;
+# without it, the in-process runner (tradestudy.runner, a queue and a daemon thread in the web
+# process) calls the same job functions, so the embedded default needs no broker.
 REDIS_URL = env_redis_url("REDIS_URL")
+# Hard limit of one run; the soft limit a little earlier lets the run be marked failed cleanly.
+SIMULATION_TIME_LIMIT_S = env_int("SIMULATION_TIME_LIMIT_S", 600, minimum=2)
+# A claimed run may be taken over by another attempt after this many attempts at most; a run
+# that keeps killing its worker is then marked failed instead of looping.
+SIMULATION_MAX_ATTEMPTS = env_int("SIMULATION_MAX_ATTEMPTS", 3, minimum=1)
+# Redis redelivers an unacknowledged message after the visibility timeout; above the hard limit
+# so a run still within its limit is never handed to a second worker by the broker.
+CELERY_VISIBILITY_TIMEOUT_S = env_int(
+    "CELERY_VISIBILITY_TIMEOUT_S", SIMULATION_TIME_LIMIT_S + 60, minimum=1
+)
+if CELERY_VISIBILITY_TIMEOUT_S <= SIMULATION_TIME_LIMIT_S:
+    raise ImproperlyConfigured(
+        f"CELERY_VISIBILITY_TIMEOUT_S ({CELERY_VISIBILITY_TIMEOUT_S}) must be above "
+        f"SIMULATION_TIME_LIMIT_S ({SIMULATION_TIME_LIMIT_S})"
+    )
+# Test-only: seconds every run sleeps after its claim, so the crash tests can kill a worker in
+# the middle of a run. Never set in a deployment.
+EVSTUDY_TEST_RUN_DELAY_S = env_float("EVSTUDY_TEST_RUN_DELAY_S", 0.0, minimum=0.0)
+
 CELERY_BROKER_URL = REDIS_URL or "memory://"
 CELERY_RESULT_BACKEND = REDIS_URL or "cache+memory://"
-CELERY_TASK_ALWAYS_EAGER = REDIS_URL is None
-CELERY_TASK_EAGER_PROPAGATES = True
+# The database holds job state and results; task return values are not kept.
+CELERY_TASK_IGNORE_RESULT = True
 CELERY_TASK_ACKS_LATE = True
+CELERY_TASK_REJECT_ON_WORKER_LOST = True
 CELERY_WORKER_PREFETCH_MULTIPLIER = 1
+CELERY_WORKER_CANCEL_LONG_RUNNING_TASKS_ON_CONNECTION_LOSS = True
+CELERY_BROKER_CONNECTION_RETRY_ON_STARTUP = True
+CELERY_TASK_TIME_LIMIT = SIMULATION_TIME_LIMIT_S
+CELERY_TASK_SOFT_TIME_LIMIT = max(
+    1, SIMULATION_TIME_LIMIT_S - max(1, SIMULATION_TIME_LIMIT_S // 20)
+)
+CELERY_TASK_ROUTES = {"tradestudy.tasks.*": {"queue": "simulations"}}
+CELERY_BROKER_TRANSPORT_OPTIONS = {
+    "visibility_timeout": CELERY_VISIBILITY_TIMEOUT_S,
+    # Sweep for abandoned messages often enough that one comes back soon after its
+    # visibility timeout (the default sweep runs every 100 s).
+    "unacked_restore_interval": max(1, min(10, CELERY_VISIBILITY_TIMEOUT_S // 10)),
+    "unacked_restore_throttle": 1,
+}
 CELERY_TASK_SERIALIZER = "json"
 CELERY_RESULT_SERIALIZER = "json"
 CELERY_ACCEPT_CONTENT = ["json"]
 
 REST_FRAMEWORK = {
+    "DEFAULT_AUTHENTICATION_CLASSES": [
+        "evstudy.api.authentication.TokenAuthentication",
+        # The browser pages call the API with the session of the signed-in user.
+        "rest_framework.authentication.SessionAuthentication",
+    ],
+    "DEFAULT_PERMISSION_CLASSES": ["rest_framework.permissions.IsAuthenticated"],
+    "DEFAULT_PAGINATION_CLASS": "evstudy.api.pagination.PageNumberPagination",
+    "DEFAULT_FILTER_BACKENDS": ["evstudy.api.filters.QueryParamFilterBackend"],
+    "DEFAULT_RENDERER_CLASSES": [
+        "rest_framework.renderers.JSONRenderer",
+        "rest_framework.renderers.BrowsableAPIRenderer",
+    ],
     "DEFAULT_SCHEMA_CLASS": "drf_spectacular.openapi.AutoSchema",
+    "EXCEPTION_HANDLER": "evstudy.api.exceptions.exception_handler",
+    "TEST_REQUEST_DEFAULT_FORMAT": "json",
 }
 SPECTACULAR_SETTINGS = {
     "TITLE": "evstudy API",
     "DESCRIPTION": "EV architecture trade studies and requirements traceability",
     "VERSION": "1",
+    "SCHEMA_PATH_PREFIX": "/api/v1/",
+    "SERVE_PERMISSIONS": ["rest_framework.permissions.AllowAny"],
+    "SERVE_AUTHENTICATION": [],
+    "COMPONENT_SPLIT_REQUEST": True,
 }

@@ -10,10 +10,12 @@ from tradestudy.models import (
     Battery,
     DriveCycle,
     DriveUnit,
+    IdempotencyKey,
     RiskCase,
     RiskMatrix,
     RiskRating,
     Run,
+    RunSeries,
     Study,
     TradeOffCriterion,
     TradeOffMatrix,
@@ -98,17 +100,58 @@ class RunInline(admin.TabularInline):
 
 @admin.register(Study)
 class StudyAdmin(admin.ModelAdmin):
-    list_display = ("name", "created_at", "created_by")
+    list_display = ("name", "status", "progress", "created_at", "created_by")
+    list_filter = ("status",)
     filter_horizontal = ("architectures",)
+    readonly_fields = ("uuid", "status", "progress", "started_at", "finished_at")
     inlines = [RunInline]
+
+
+class RunSeriesInline(admin.TabularInline):
+    model = RunSeries
+    extra = 0
+    fields = ("part", "samples", "names")
+    readonly_fields = fields
+
+    def has_add_permission(self, request, obj=None):
+        return False
 
 
 @admin.register(Run)
 class RunAdmin(admin.ModelAdmin):
     list_display = ("id", "architecture", "test", "strategy", "regen", "status", "progress")
     list_filter = ("status", "test", "strategy")
-    readonly_fields = ("id", "created_at")
+    readonly_fields = (
+        "id",
+        "created_at",
+        "attempts",
+        "claim_token",
+        "claimed_at",
+        "worker",
+        "wall_time_s",
+    )
     list_select_related = ("architecture",)
+    inlines = [RunSeriesInline]
+
+
+@admin.register(RunSeries)
+class RunSeriesAdmin(admin.ModelAdmin):
+    list_display = ("run", "part", "samples")
+    fields = ("run", "part", "samples", "names")
+    readonly_fields = fields
+
+    def has_add_permission(self, request):
+        return False
+
+
+@admin.register(IdempotencyKey)
+class IdempotencyKeyAdmin(admin.ModelAdmin):
+    list_display = ("key", "user", "endpoint", "run", "study", "created_at")
+    search_fields = ("key", "user__username")
+    readonly_fields = ("user", "key", "endpoint", "fingerprint", "run", "study", "created_at")
+
+    def has_add_permission(self, request):
+        return False
 
 
 class RiskCaseInline(admin.TabularInline):

@@ -14,13 +14,13 @@ from pathlib import Path
 from typing import Any
 
 from django.db import transaction
-from django.utils import timezone
 
 from evstudy.sync import sync_row
 from simcore.cycles import BUILTIN_CYCLES, load_cycle_csv
 from simcore.spec import parse_spec
 from tradestudy import risk
 from tradestudy.choices import Axle, CriterionKind, CycleSource, DriveUnitOrder, RunStatus
+from tradestudy.jobs import execute_run, queue_run, simcore_version
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -381,7 +381,7 @@ def load_trade_off_matrix(
 
 
 # ---------------------------------------------------------------------------------------------
-# Studies and runs (executed in-process; the job pipeline calls the same functions)
+# Studies and runs executed in this process (tradestudy.jobs submits them to workers)
 
 
 def study_combinations(study: Study) -> list[tuple[Architecture, str, str, bool | None]]:
@@ -399,62 +399,6 @@ def study_combinations(study: Study) -> list[tuple[Architecture, str, str, bool 
         for strategy in strategies
         for regen in regen_options
     ]
-
-
-def simcore_version() -> str:
-    import simcore
-
-    return getattr(simcore, "__version__", "")
-
-
-def queue_run(
-    architecture: Architecture,
-    test: str,
-    strategy: str = "",
-    regen: bool | None = None,
-    study: Study | None = None,
-) -> Run:
-    """A queued run with the architecture's spec frozen as it is now."""
-    run = Run(
-        study=study,
-        architecture=architecture,
-        test=test,
-        strategy=strategy,
-        regen=regen,
-        spec=architecture.to_spec(),
-        simcore_version=simcore_version(),
-    )
-    run.full_clean()
-    run.save()
-    return run
-
-
-def execute_run(run_id: Any) -> Run:
-    """Claim a queued run, simulate it with simcore, store results or the error.
-
-    The claim is a conditional UPDATE so two workers never run the same row; a run that is
-    not queued any more is returned untouched.
-    """
-    import simcore
-
-    claimed = Run.objects.filter(id=run_id, status=RunStatus.QUEUED).update(
-        status=RunStatus.RUNNING, started_at=timezone.now(), progress=0
-    )
-    run = Run.objects.get(id=run_id)
-    if not claimed:
-        return run
-    try:
-        spec = parse_spec(run.spec)
-        results = simcore.run_test(spec, run.test, strategy=run.strategy or None, regen=run.regen)
-    except simcore.SimcoreInputError as exc:
-        run.status, run.error = RunStatus.FAILED, str(exc)
-    except Exception as exc:  # a simulation bug must fail this run, not the whole study
-        run.status, run.error = RunStatus.FAILED, f"{exc.__class__.__name__}: {exc}"
-    else:
-        run.status, run.results, run.progress = RunStatus.SUCCEEDED, results, 100
-    run.finished_at = timezone.now()
-    run.save(update_fields=["status", "error", "results", "progress", "finished_at"])
-    return run
 
 
 def current_run(

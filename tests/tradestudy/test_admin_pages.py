@@ -10,7 +10,7 @@ from tradestudy.models import Architecture, VehicleBody
 
 pytestmark = pytest.mark.django_db
 
-APP_LABELS = ("tradestudy", "requirements_db")
+APP_LABELS = ("tradestudy", "requirements_db", "api")
 
 
 def registered_models():

@@ -10,17 +10,19 @@ from .risk import (
     TradeOffMatrix,
     TradeOffScore,
 )
-from .studies import Run, Study
+from .studies import IdempotencyKey, Run, RunSeries, Study
 
 __all__ = [
     "Architecture",
     "Battery",
     "DriveCycle",
     "DriveUnit",
+    "IdempotencyKey",
     "RiskCase",
     "RiskMatrix",
     "RiskRating",
     "Run",
+    "RunSeries",
     "Study",
     "TradeOffCriterion",
     "TradeOffMatrix",

@@ -1,13 +1,17 @@
-"""Studies and runs: the rows the job pipeline works on.
+"""Studies and runs: the job rows the simulation pipeline works on.
 
-A run freezes the spec it was asked for, so its results stay attached to the exact document
-simulated even if the architecture is edited later.
+A run freezes the spec it was asked for and records the simcore version that ran it, so its
+results stay attached to the exact document simulated even if the architecture is edited later.
+The database is the source of truth for job state; the broker only carries run ids (see
+tradestudy.jobs for the claim protocol).
 """
 
 from __future__ import annotations
 
+import io
 import uuid
 
+import numpy as np
 from django.conf import settings
 from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
@@ -18,10 +22,17 @@ from tradestudy.choices import STRATEGY_CHOICES, RunStatus, SimTest
 
 from .architecture import Architecture
 
+PROGRESS_VALIDATORS = [MinValueValidator(0), MaxValueValidator(100)]
+
 
 class Study(models.Model):
-    """Architectures x tests x strategies x regen settings; each combination is one run."""
+    """Architectures x tests x strategies x regen settings; each combination is one run.
 
+    ``status`` and ``progress`` are kept up to date from the runs by
+    tradestudy.jobs.refresh_study (progress is the share of runs finished).
+    """
+
+    uuid = models.UUIDField(default=uuid.uuid4, unique=True, editable=False)
     name = models.CharField(max_length=200, unique=True)
     description = models.TextField(blank=True)
     architectures = models.ManyToManyField(Architecture, related_name="studies")
@@ -32,14 +43,27 @@ class Study(models.Model):
     regen_options = models.JSONField(
         default=list, blank=True, help_text="[true, false]; empty: each spec's own setting"
     )
+    status = models.CharField(
+        max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
+    )
+    progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
+    simcore_version = models.CharField(max_length=50, blank=True)
     created_by = models.ForeignKey(
         settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True
     )
     created_at = models.DateTimeField(auto_now_add=True)
+    started_at = models.DateTimeField(null=True, blank=True)
+    finished_at = models.DateTimeField(null=True, blank=True)
 
     class Meta:
         ordering = ["-created_at", "name"]
         verbose_name_plural = "studies"
+        constraints = [
+            models.CheckConstraint(
+                condition=models.Q(progress__gte=0, progress__lte=100),
+                name="study_progress_0_100",
+            )
+        ]
 
     def __str__(self) -> str:
         return self.name
@@ -56,9 +80,20 @@ class Study(models.Model):
         if regen is None or any(not isinstance(r, bool) for r in regen):
             raise ValidationError({"regen_options": "must be a list of true/false"})
 
+    @property
+    def wall_time_s(self) -> float | None:
+        if self.started_at is None or self.finished_at is None:
+            return None
+        return (self.finished_at - self.started_at).total_seconds()
+
 
 class Run(models.Model):
-    """One simulation of one architecture on one test."""
+    """One simulation of one architecture on one test.
+
+    ``attempts``, ``claim_token``, ``claimed_at`` and ``worker`` belong to the claim protocol of
+    tradestudy.jobs: every claim draws a new token, and only the holder of the current token
+    may report progress or store results.
+    """
 
     id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
     study = models.ForeignKey(
@@ -73,16 +108,30 @@ class Run(models.Model):
     status = models.CharField(
         max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
     )
-    progress = models.PositiveSmallIntegerField(
-        default=0, validators=[MinValueValidator(0), MaxValueValidator(100)]
-    )
+    progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
     created_at = models.DateTimeField(auto_now_add=True)
     started_at = models.DateTimeField(null=True, blank=True)
     finished_at = models.DateTimeField(null=True, blank=True)
+    wall_time_s = models.FloatField(
+        null=True, blank=True, help_text="start of the last attempt to finish, s"
+    )
     error = models.TextField(blank=True)
     results = models.JSONField(null=True, blank=True, help_text="simcore's figures for the test")
     spec = models.JSONField(help_text="the vehicle-spec/1 document as simulated")
     simcore_version = models.CharField(max_length=50, blank=True)
+    attempts = models.PositiveSmallIntegerField(default=0, help_text="claims so far")
+    claim_token = models.UUIDField(null=True, blank=True, editable=False)
+    claimed_at = models.DateTimeField(null=True, blank=True)
+    worker = models.CharField(
+        max_length=200, blank=True, help_text="host:pid of the process holding the claim"
+    )
+    created_by = models.ForeignKey(
+        settings.AUTH_USER_MODEL,
+        on_delete=models.SET_NULL,
+        null=True,
+        blank=True,
+        related_name="+",
+    )
 
     class Meta:
         ordering = ["-created_at"]
@@ -98,7 +147,75 @@ class Run(models.Model):
         return f"{self.architecture} / {self.test} / {strategy} ({self.status})"
 
     @property
-    def wall_time_s(self) -> float | None:
-        if self.started_at is None or self.finished_at is None:
-            return None
-        return (self.finished_at - self.started_at).total_seconds()
+    def is_finished(self) -> bool:
+        return self.status in (RunStatus.SUCCEEDED, RunStatus.FAILED)
+
+
+class RunSeries(models.Model):
+    """The time series of one part of a run (the run's test, or one test of ``all``/``range``).
+
+    Stored as one compressed npz: ``time_s`` in float64 (the procedures' grids have 1 us steps
+    that float32 would merge), every other series in float32, which holds the simulation's
+    precision for speeds, torques and powers at a quarter of the JSON size. Nothing is
+    downsampled. Sample series have ``samples`` values, per-step series ``samples - 1``.
+    """
+
+    run = models.ForeignKey(Run, on_delete=models.CASCADE, related_name="series")
+    part = models.CharField(max_length=20, help_text="the test these series come from")
+    samples = models.PositiveIntegerField()
+    names = models.JSONField(help_text="series names in storage order")
+    data = models.BinaryField(help_text="numpy savez_compressed archive")
+
+    class Meta:
+        ordering = ["run", "part"]
+        verbose_name_plural = "run series"
+        constraints = [
+            models.UniqueConstraint(fields=["run", "part"], name="run_series_unique_part")
+        ]
+
+    def __str__(self) -> str:
+        return f"{self.run_id} / {self.part} ({self.samples} samples)"
+
+    @staticmethod
+    def pack(arrays: dict[str, np.ndarray]) -> bytes:
+        """Compress named arrays: time_s as float64, the rest as float32."""
+        buffer = io.BytesIO()
+        typed = {
+            name: np.asarray(values, dtype=np.float64 if name == "time_s" else np.float32)
+            for name, values in arrays.items()
+        }
+        np.savez_compressed(buffer, **typed)
+        return buffer.getvalue()
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The stored series by name, in storage order."""
+        with np.load(io.BytesIO(bytes(self.data)), allow_pickle=False) as archive:
+            return {name: archive[name] for name in self.names}
+
+
+class IdempotencyKey(models.Model):
+    """A client's Idempotency-Key and the job its first request created.
+
+    The unique (user, key) constraint is what makes concurrent duplicates safe: the second
+    insert waits for the first transaction and then fails, and its request returns the job
+    the first one created.
+    """
+
+    user = models.ForeignKey(settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="+")
+    key = models.CharField(max_length=255)
+    endpoint = models.CharField(max_length=50, help_text="runs or studies")
+    fingerprint = models.CharField(max_length=64, help_text="SHA-256 of the request body")
+    run = models.ForeignKey(Run, on_delete=models.CASCADE, null=True, blank=True, related_name="+")
+    study = models.ForeignKey(
+        Study, on_delete=models.CASCADE, null=True, blank=True, related_name="+"
+    )
+    created_at = models.DateTimeField(auto_now_add=True)
+
+    class Meta:
+        ordering = ["-created_at"]
+        constraints = [
+            models.UniqueConstraint(fields=["user", "key"], name="idempotency_key_unique_per_user")
+        ]
+
+    def __str__(self) -> str:
+        return f"{self.user_id}: {self.key}"

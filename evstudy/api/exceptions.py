@@ -1,0 +1,41 @@
+"""The API's error bodies: every 4xx names what it is about.
+
+Validation errors already map field -> messages (DRF). Authentication errors also name the
+``Authorization`` header, a deletion refused because other rows depend on the object answers
+409 naming them, and a model ValidationError raised below a serializer keeps its fields.
+"""
+
+from __future__ import annotations
+
+from django.core.exceptions import ValidationError as DjangoValidationError
+from django.db.models import ProtectedError
+from rest_framework import exceptions, status
+from rest_framework.response import Response
+from rest_framework.views import exception_handler as drf_exception_handler
+
+
+def validation_error_body(error: DjangoValidationError) -> dict[str, list[str]]:
+    """field -> messages of a Django ValidationError (``non_field_errors`` for the rest)."""
+    if hasattr(error, "error_dict"):
+        return {
+            ("non_field_errors" if field == "__all__" else field): messages
+            for field, messages in error.message_dict.items()
+        }
+    return {"non_field_errors": list(error.messages)}
+
+
+def exception_handler(exc, context):
+    if isinstance(exc, DjangoValidationError):
+        exc = exceptions.ValidationError(validation_error_body(exc))
+    if isinstance(exc, ProtectedError):
+        blocking = sorted({obj._meta.verbose_name_plural for obj in exc.protected_objects})
+        return Response(
+            {"detail": f"in use by {', '.join(blocking)}; delete those first"},
+            status=status.HTTP_409_CONFLICT,
+        )
+    response = drf_exception_handler(exc, context)
+    if response is not None and isinstance(
+        exc, (exceptions.NotAuthenticated, exceptions.AuthenticationFailed)
+    ):
+        response.data = {"detail": str(exc.detail), "Authorization": [str(exc.detail)]}
+    return response
