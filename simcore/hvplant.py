@@ -75,10 +75,11 @@ class _Inverter:
     pending_s: float = 0.0
 
     def step(self, enabled: bool, powered: bool, fault: str, cfg: HvPlantConfig, dt_s: float):
-        if fault == "stuck_ready":
-            self.ready, self.pending_s = True, 0.0
+        if fault in ("stuck_ready", "not_ready"):
+            # A faulted inverter reports it in its next status frame, without delay.
+            self.ready, self.pending_s = fault == "stuck_ready", 0.0
             return
-        want = enabled and powered and fault != "not_ready"
+        want = enabled and powered
         if want == self.ready:
             self.pending_s = 0.0
             return

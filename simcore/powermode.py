@@ -37,14 +37,16 @@ Transitions, in the priority order they are checked on each tick (first that hol
 
 1. ``eds_open`` / ``isolation_fault``: from every state except OFF and FAULT, an open EDS or an
    isolation monitor not reporting "no fault" goes to FAULT on the tick it is seen.
-2. ``feedback_lost``: a contactor that is commanded closed and was already confirmed closed reads
-   open (battery contactors from PRECHARGE to HV_BUS_OPENING, HV bus contactors from
-   INVERTERS_ENABLING to INVERTERS_DISABLING), or an inverter drops its ready status in
+2. ``feedback_lost``: a contactor that is commanded closed and has confirmed closed since it was
+   commanded reads open (battery contactors from PRECHARGE to HV_BUS_OPENING, HV bus contactors
+   from INVERTERS_ENABLING to INVERTERS_DISABLING), or an inverter drops its ready status in
    PROPULSION_ACTIVE: FAULT on that tick. No debounce here: the feedback is taken as already
-   filtered by the I/O layer, and an inverter must never stay enabled on an open contactor.
+   filtered by the I/O layer, and an inverter must never stay enabled on an open contactor. A
+   contactor held closed by an aborted power-up that never confirmed is not monitored.
 3. ``key_off``: the key (propulsion request) is off. CHECKS goes back to OFF; every later
-   power-up state and PROPULSION_ACTIVE go to INVERTERS_DISABLING (the power-down sequence; it
-   completes quickly from a state that had not yet closed everything).
+   power-up state and PROPULSION_ACTIVE go to INVERTERS_DISABLING (the power-down sequence; from
+   a state that had not closed everything yet it only opens what was closed). A key turned back on
+   during a power-down lets the power-down finish first.
 4. ``confirmed``: the state's confirmation input holds and the state has lasted at least its
    minimum time; the machine moves to the next state of the sequence.
 5. ``timeout``: the state has lasted its maximum time without confirmation: FAULT.
@@ -75,9 +77,11 @@ FAULT reaction: on entry the inverters are disabled at once; the HV bus and prec
 are opened one ``fault_open_step_s`` (10 ms) later and the battery contactors one step after that,
 so the order of PSC-PM-004 is kept and the whole reaction ends within ``2 x fault_open_step_s``,
 below ``fault_reaction_max_s`` (100 ms, PSC-PM-005). The reaction never waits for feedback: a
-welded contactor must not stop the others from opening. FAULT latches the first reason until the
-key is turned off or ``fault_reset`` is set, and never before the fault reaction has opened
-everything; the machine then goes to OFF and a key on restarts the power-up from CHECKS. A key turned back on during a power-down lets the power-down finish first.
+welded contactor must not stop the others from opening (the weld is then caught by the next
+CHECKS). FAULT latches the first reason until the key is off or ``fault_reset`` is set, and never
+before the fault reaction has opened everything; the machine then goes to OFF and a key on
+restarts the power-up from CHECKS. A fault during a power-down (key already off) therefore ends
+in OFF as soon as the reaction is complete.
 """
 
 from __future__ import annotations
@@ -308,6 +312,9 @@ class PowerModeMachine:
     fired: set = field(default_factory=set)
     last_transition: Transition | None = None
     _commands: tuple = _ALL_OPEN
+    # Whether the battery / HV bus contactors have confirmed closed since last commanded closed.
+    _battery_confirmed: bool = False
+    _hv_bus_confirmed: bool = False
 
     def __post_init__(self):
         self.visited.add(self.state.value)
@@ -330,6 +337,10 @@ class PowerModeMachine:
             target, trigger, reason = decision
             self.last_transition = Transition(self.state.value, target.value, trigger)
             self.fired.add(self.last_transition)
+            if trigger == "confirmed" and self.state is S.BATTERY_CONTACTORS_CLOSING:
+                self._battery_confirmed = True
+            if trigger == "confirmed" and self.state is S.HV_BUS_CLOSING:
+                self._hv_bus_confirmed = True
             if target is S.FAULT and self.fault is None:
                 self.fault = reason
             elif target is S.OFF and self.state is S.FAULT:
@@ -338,6 +349,8 @@ class PowerModeMachine:
             self.time_in_state_s = 0.0
             self.visited.add(target.value)
         self._commands = self._command(self.state)
+        self._battery_confirmed &= self._commands[0]
+        self._hv_bus_confirmed &= self._commands[2]
         return self.outputs
 
     def _decide(self, x: PowerModeInputs) -> tuple[PowerMode, str, str | None] | None:
@@ -376,13 +389,19 @@ class PowerModeMachine:
         return "checks_timeout_inverter_ready"
 
     def _feedback_lost(self, x: PowerModeInputs) -> str | None:
+        # Only a confirmed contactor is monitored: after an aborted power-up a contactor may be
+        # held commanded closed without ever having confirmed, and that is no loss.
         if (
             self.state in _BATTERY_MONITORED
-            and self._commands[0]
+            and self._battery_confirmed
             and not x.battery_contactors_closed
         ):
             return "battery_contactors_feedback_lost"
-        if self.state in _HV_BUS_MONITORED and self._commands[2] and not x.hv_bus_contactors_closed:
+        if (
+            self.state in _HV_BUS_MONITORED
+            and self._hv_bus_confirmed
+            and not x.hv_bus_contactors_closed
+        ):
             return "hv_bus_contactors_feedback_lost"
         if self.state is S.PROPULSION_ACTIVE and not (
             x.inverter_front_ready and x.inverter_rear_ready
