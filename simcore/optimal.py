@@ -241,6 +241,27 @@ class UOTable:
             r1[j] * (1.0 - ft) + r1[j + 1] * ft
         ) * fw
 
+    def front_cycle(self, wheel_speed_radps: np.ndarray, total: np.ndarray) -> np.ndarray:
+        """:meth:`front` over arrays."""
+        nw, nt = self.wheel_speed_radps.size, self.total_nm.size
+        fi = np.clip(wheel_speed_radps / self._dw, 0.0, nw - 1.000001)
+        i = fi.astype(int)
+        fw = fi - i
+        n0 = self.n_neg - 1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fj = np.where(
+                total < 0.0,
+                n0 + np.maximum(total / self._du_neg, -n0),
+                n0 + np.minimum(total / self._du_pos, nt - 1 - n0),
+            )
+        fj = np.minimum(fj, nt - 1.000001)
+        j = fj.astype(int)
+        ft = fj - j
+        m = self.front_nm
+        return (m[i, j] * (1.0 - ft) + m[i, j + 1] * ft) * (1.0 - fw) + (
+            m[i + 1, j] * (1.0 - ft) + m[i + 1, j + 1] * ft
+        ) * fw
+
 
 def _envelope_limits(vehicle, wheel_speed_radps):
     """(lo_f, hi_f, lo_r, hi_r) of the ideal envelopes at a wheel speed (arrays)."""
@@ -496,9 +517,19 @@ def run_global_optimum(vehicle, cycle, regen: bool):
     from .strategies import GlobalOptimal, UnpenalisedOptimal
 
     lam = float(vehicle.controller["po_lambda"])
-    rec = _Recorder(UnpenalisedOptimal())
-    first = simulate(vehicle, cycle, rec, regen)
-    plan = _plan_from_rows(rec.rows)
+    first = simulate(vehicle, cycle, UnpenalisedOptimal(), regen)
+    sp = first.__dict__.get("split_plan")
+    if sp is not None:  # the fast path ran: its arrays are the plan
+        plan = CyclePlan(
+            first.dt_s, sp["free"], np.where(sp["free"], sp["total_nm"], 0.0),
+            np.where(sp["free"], sp["lo_nm"], 0.0), np.where(sp["free"], sp["hi_nm"], 0.0),
+            first.motor_speed_front_radps, first.motor_speed_rear_radps,
+            sp["power_front_w"], sp["power_rear_w"],
+        )  # fmt: skip
+    else:
+        rec = _Recorder(UnpenalisedOptimal())
+        first = simulate(vehicle, cycle, rec, regen, fast_path=False)
+        plan = _plan_from_rows(rec.rows)
     uo = np.where(plan.free, first.axle_torque_front_nm - _drag_front(vehicle, first), 0.0)
     po = po_sequence(vehicle, plan, lam)
     candidates = {"UO": uo, "PO": po}

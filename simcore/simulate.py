@@ -25,12 +25,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .cycles import Cycle
+from .fastpath import simulate_fast
 from .strategies import AxleLimits, StepContext, Strategy, reallocate
 from .vehicle import Vehicle
 
 ACCEL_GUESS_LIMIT_MPS2 = 12.0  # bound on the first guess of an infeasible step's acceleration
 MAX_ITERATIONS = 12
 ACCEL_TOLERANCE_MPS2 = 1e-9
+STANDSTILL_MPS = 1e-9
 
 SERIES = (
     "speed_mps",  # n samples
@@ -192,12 +194,22 @@ def simulate(
     strategy: Strategy,
     regen: bool = True,
     stop=None,
+    fast_path: bool = True,
 ) -> SimResult:
     """Run ``vehicle`` over ``cycle`` with ``strategy``.
 
     ``stop(k, speed_mps, distance_m)`` may end the run early: it is called after each step with
     the sample index reached, and the run ends when it returns True.
+
+    With ``fast_path`` (and no ``stop``) the run is first tried over whole arrays
+    (:mod:`simcore.fastpath`), which applies when the trace is followed exactly with no limit
+    binding; otherwise, or when that fails, the step loop below runs from the start.
     """
+    if fast_path and stop is None:
+        strategy.start(vehicle, cycle.time_s.size - 1)
+        res = simulate_fast(vehicle, cycle, strategy, regen)
+        if res is not None:
+            return res
     t = cycle.time_s
     vref = cycle.speed_mps
     grade_arr = cycle.grade if np.any(cycle.grade) else np.full(t.size, vehicle.default_grade)
@@ -394,7 +406,11 @@ def simulate(
         (tq_f, p_f, ml_f, gl_f), (tq_r, p_r, ml_r, gl_r) = ef, er
         p_batt = p_f + p_r + aux
         current = float(bat.current_a(p_batt, ocv))
-        v_next = max(v + a * dt, 0.0)
+        v_next = v + a * dt
+        if v_next < STANDSTILL_MPS:
+            # at rest: rounding must not leave a speed of 1e-16 m/s that keeps the inverters
+            # switching (their constant loss) while the vehicle stands
+            v_next = 0.0
         x += v_step * dt
         soc -= current * dt / bat.capacity_as
         bus_v = ocv - current * bat.resistance_ohm

@@ -35,6 +35,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .optimal import UnitModel, build_uo_table, solve_split, split_interval
 from .units import GRAVITY_MPS2
 
@@ -108,6 +110,27 @@ class Strategy:
             fric_r = room_rear_n
         return fric_f, fric_r
 
+    # Whole-cycle forms for the fast path (simcore.fastpath): the same splits over arrays. A
+    # strategy without ``split_cycle`` always runs in the step loop.
+    split_cycle = None
+
+    def friction_split_cycle(
+        self, friction_n, regen_front_n, regen_rear_n, room_front_n, room_rear_n, vehicle
+    ):
+        """:meth:`friction_split` over arrays (the same operations, elementwise)."""
+        total_brake = friction_n + regen_front_n + regen_rear_n
+        fric_f = np.minimum(
+            np.maximum(vehicle.brake_front_share * total_brake - regen_front_n, 0.0), friction_n
+        )
+        fric_r = friction_n - fric_f
+        over = fric_f > room_front_n
+        fric_r = np.where(over, fric_r + fric_f - room_front_n, fric_r)
+        fric_f = np.where(over, room_front_n, fric_f)
+        over = fric_r > room_rear_n
+        fric_f = np.where(over, np.minimum(fric_f + fric_r - room_rear_n, room_front_n), fric_f)
+        fric_r = np.where(over, room_rear_n, fric_r)
+        return fric_f, fric_r
+
 
 class FixedRatio(Strategy):
     """FR: rear takes a fixed share of the total (T_cap,r / (T_cap,f + T_cap,r) by default), in
@@ -125,6 +148,10 @@ class FixedRatio(Strategy):
 
     split_regen = split_drive
 
+    def split_cycle(self, total, lo_f, hi_f, lo_r, hi_r, w_f, w_r, speed, steps, demand, veh):
+        rear = veh.fr_rear_share * total
+        return total - rear, rear
+
 
 class TorqueAssist(Strategy):
     """TA: rear alone up to its instantaneous maximum, then the front supplies the rest; in regen
@@ -139,6 +166,14 @@ class TorqueAssist(Strategy):
     def split_regen(self, total, lim, ctx):
         front = max(total, lim.lo_front)
         return front, total - front
+
+    def split_cycle(self, total, lo_f, hi_f, lo_r, hi_r, w_f, w_r, speed, steps, demand, veh):
+        rear = np.minimum(total, hi_r)
+        front_regen = np.maximum(total, lo_f)
+        drive = total >= 0.0
+        return np.where(drive, total - rear, front_regen), np.where(
+            drive, rear, total - front_regen
+        )
 
 
 class UnpenalisedOptimal(Strategy):
@@ -168,6 +203,21 @@ class UnpenalisedOptimal(Strategy):
 
     split_drive = split_regen = _split
 
+    def split_cycle(self, total, lo_f, hi_f, lo_r, hi_r, w_f, w_r, speed, steps, demand, veh):
+        self.start(veh, total.size)
+        lo = np.maximum(np.maximum(lo_f, total - hi_r), np.minimum(total, 0.0))
+        hi = np.minimum(np.minimum(hi_f, total - lo_r), np.maximum(total, 0.0))
+        u = self.table.front_cycle(speed / veh.radius_m, total)
+        # the table's split outside this step's limits: re-solve the step exactly
+        bad = np.nonzero(steps & (hi - lo > 1e-12) & ((u < lo) | (u > hi)))[0]
+        for k in bad:
+            lo_k, hi_k = split_interval(total[k], lo_f[k], hi_f[k], lo_r[k], hi_r[k])
+            u[k] = solve_split(
+                float(total[k]), lo_k, hi_k, self.front_model, self.rear_model, w_f[k], w_r[k]
+            )
+        u = np.where((hi - lo <= 1e-12) & (lo <= hi), lo, u)
+        return u, total - u
+
 
 class PenalisedOptimal(Strategy):
     """PO: least loss + lambda |P_i(t) - P_i(t-1)| over both units, solved exactly each step from
@@ -196,6 +246,43 @@ class PenalisedOptimal(Strategy):
     def commit(self, ctx, power_front_w, power_rear_w):
         self.prev_front_w = power_front_w
         self.prev_rear_w = power_rear_w
+
+    def _regen_step(self, total, lo_f, lo, hi, demand_n):
+        """The regen split of one step in the sequential loop (PO: the penalised solve)."""
+        return solve_split(
+            total, lo, hi, self.front_model, self.rear_model, self._wf, self._wr,
+            self.lam, self.prev_front_w, self.prev_rear_w,
+        )  # fmt: skip
+
+    def split_cycle(self, total, lo_f, hi_f, lo_r, hi_r, w_f, w_r, speed, steps, demand, veh):
+        """Sequential in the split only: a tight scalar loop over the precomputed arrays."""
+        self.start(veh, total.size)
+        sf = veh.controller["reallocation_safety_factor"]
+        fm, rm = self.front_model, self.rear_model
+        out_f = np.zeros(total.size)
+        out_r = np.zeros(total.size)
+        cols = (total.tolist(), lo_f.tolist(), hi_f.tolist(), lo_r.tolist(), hi_r.tolist())
+        wfs, wrs, dem, use = w_f.tolist(), w_r.tolist(), demand.tolist(), steps.tolist()
+        for k, (tot, a, b, c, d) in enumerate(zip(*cols)):
+            wf, wr = wfs[k], wrs[k]
+            if use[k]:
+                lo, hi = split_interval(tot, a, b, c, d)
+                if tot < 0.0:
+                    self._wf, self._wr = wf, wr
+                    f = self._regen_step(tot, a, lo, hi, dem[k])
+                    f, rr = f if isinstance(f, tuple) else (f, tot - f)
+                else:
+                    f = solve_split(
+                        tot, lo, hi, fm, rm, wf, wr, self.lam, self.prev_front_w, self.prev_rear_w
+                    )
+                    rr = tot - f
+                f, rr = reallocate(f, rr, AxleLimits(a, b, c, d), sf)
+                out_f[k], out_r[k] = f, rr
+            else:
+                f = rr = 0.0
+            self.prev_front_w = fm.power_w(f, wf)
+            self.prev_rear_w = rm.power_w(rr, wr)
+        return out_f, out_r
 
 
 def ideal_front_braking_force_n(vehicle, total_n: float) -> float:
@@ -230,6 +317,32 @@ class PenalisedOptimalIdealRegen(PenalisedOptimal):
         )
         return min(max(target, total, lim.lo_front), 0.0), 0.0
 
+    def _regen_step(self, total, lo_f, lo, hi, demand_n):
+        target = -ideal_front_braking_force_n(self.vehicle, demand_n) * self.vehicle.radius_m
+        return min(max(target, total, lo_f), 0.0), 0.0
+
+    def friction_split_cycle(
+        self, friction_n, regen_front_n, regen_rear_n, room_front_n, room_rear_n, vehicle
+    ):
+        mg = vehicle.mass_kg * GRAVITY_MPS2
+        b, h, L = vehicle.cg_to_rear_m, vehicle.cg_height_m, vehicle.wheelbase_m
+        total = friction_n + regen_front_n + regen_rear_n
+        z = total / mg
+        front = mg * z * (b + h * z) / L
+        fric_f = np.minimum(
+            np.minimum(np.maximum(front - regen_front_n, 0.0), room_front_n), friction_n
+        )
+        f = np.maximum(regen_front_n + fric_f, 0.0)
+        if h > 0.0:
+            z_in_use = (-b + np.sqrt(b * b + 4.0 * h * L * f / mg)) / (2.0 * h)
+        else:
+            z_in_use = f * L / (mg * b)
+        rear_allowed = np.maximum(mg * z_in_use - f, 0.0) - regen_rear_n
+        fric_r = np.maximum(
+            np.minimum(np.minimum(friction_n - fric_f, rear_allowed), room_rear_n), 0.0
+        )
+        return fric_f, fric_r
+
     def friction_split(
         self, friction_n, regen_front_n, regen_rear_n, room_front_n, room_rear_n, ctx
     ):
@@ -249,6 +362,9 @@ class PenalisedOptimalTorqueAssist(PenalisedOptimal):
 
     split_regen = TorqueAssist.split_regen
 
+    def _regen_step(self, total, lo_f, lo, hi, demand_n):
+        return max(total, lo_f)
+
 
 class GlobalOptimal(Strategy):
     """GO: replays a split sequence planned over the whole cycle (non-causal); built and run by
@@ -265,6 +381,14 @@ class GlobalOptimal(Strategy):
             raise RuntimeError("GO needs a planned split: run it through run_global_optimum")
         lo, hi = split_interval(total, lim.lo_front, lim.hi_front, lim.lo_rear, lim.hi_rear)
         u = min(max(float(self.front_nm[ctx.k]), lo), hi)
+        return u, total - u
+
+    def split_cycle(self, total, lo_f, hi_f, lo_r, hi_r, w_f, w_r, speed, steps, demand, veh):
+        if self.front_nm is None:
+            raise RuntimeError("GO needs a planned split: run it through run_global_optimum")
+        lo = np.maximum(np.maximum(lo_f, total - hi_r), np.minimum(total, 0.0))
+        hi = np.minimum(np.minimum(hi_f, total - lo_r), np.maximum(total, 0.0))
+        u = np.minimum(np.maximum(np.asarray(self.front_nm, float), lo), hi)
         return u, total - u
 
     split_drive = split_regen = _split
