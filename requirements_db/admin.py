@@ -1,10 +1,18 @@
-"""Admin for requirements, test legs, test cases and their change history."""
+"""Admin for requirements, test legs, test cases, evidence and the change history."""
 
 from django.contrib import admin
 from django.utils.html import format_html_join
 
 from requirements_db.history import history_of
-from requirements_db.models import ChangeRecord, Requirement, TestCase, TestLeg
+from requirements_db.models import (
+    ChangeRecord,
+    Requirement,
+    TestCase,
+    TestLeg,
+    TestLog,
+    Verification,
+)
+from requirements_db.services import requirement_status, staleness
 
 
 class HistoryMixin:
@@ -43,12 +51,18 @@ class RequirementAdmin(HistoryMixin, admin.ModelAdmin):
         "vmodel_level",
         "criterion_text",
         "parent",
+        "status",
     )
     list_filter = ("category", "verification_method", "vmodel_level")
     search_fields = ("identifier", "title", "text")
     autocomplete_fields = ("parent",)
     readonly_fields = ("created_at", "updated_at", "change_history")
     inlines = [TestCaseInline]
+
+    @admin.display(description="verification status")
+    def status(self, obj):
+        return requirement_status(obj).status
+
     fieldsets = (
         (None, {"fields": ("identifier", "title", "text", "category", "parent")}),
         ("Verification", {"fields": ("verification_method", "vmodel_level")}),
@@ -98,3 +112,39 @@ class ChangeRecordAdmin(admin.ModelAdmin):
 
     def has_delete_permission(self, request, obj=None):
         return False
+
+
+@admin.register(TestLog)
+class TestLogAdmin(admin.ModelAdmin):
+    list_display = ("name", "architecture", "file_name", "created_at", "uploaded_by")
+    search_fields = ("name", "file_name")
+    readonly_fields = ("created_at",)
+
+
+@admin.register(Verification)
+class VerificationAdmin(admin.ModelAdmin):
+    list_display = (
+        "test_case",
+        "source",
+        "measured_value",
+        "criterion_text",
+        "verdict",
+        "judged_at",
+    )
+    list_filter = ("verdict",)
+    search_fields = ("test_case__identifier",)
+    readonly_fields = [f.name for f in Verification._meta.fields] + ["stale_reasons"]
+
+    # A verdict is computed from the evidence (requirements_db.services.verify_with_*), so it
+    # is made through the API or the pages, never typed in.
+    def has_add_permission(self, request):
+        return False
+
+    def has_change_permission(self, request, obj=None):
+        return False
+
+    @admin.display(description="stale because")
+    def stale_reasons(self, obj):
+        if obj is None or obj.pk is None:
+            return "-"
+        return "; ".join(staleness(obj)) or "current"

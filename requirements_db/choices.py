@@ -62,3 +62,22 @@ METRICS = (
     "max_speed_error_mph",
     "rms_speed_error_mph",
 )
+
+
+class Verdict(models.TextChoices):
+    PASSED = "passed", "Passed"
+    FAILED = "failed", "Failed"
+
+
+class EvidenceSource(models.TextChoices):
+    RUN = "run", "Simulation run"
+    TEST_LOG = "test_log", "Uploaded test log"
+
+
+class VerificationStatus(models.TextChoices):
+    """A requirement's status, rolled up from the evidence of its test cases."""
+
+    VERIFIED = "verified", "Verified"
+    FAILED = "failed", "Failed"
+    NOT_VERIFIED = "not_verified", "Not verified"
+    STALE = "stale", "Stale"

@@ -1,4 +1,13 @@
-"""Requirement services: verdicts from measurable criteria, and loading a requirement set.
+"""Requirement services: verdicts from measurable criteria, verification evidence and the
+status roll-up, test-log parsing, and loading a requirement set.
+
+Evidence (a Verification) links a test case to a succeeded run or an uploaded test log; its
+verdict is the test case's criterion applied to the value measured. It goes stale when, after
+it was judged, the architecture's spec no longer equals the spec the run simulated, simcore's
+version differs from the run's, or the test case or one of its requirements changed (their
+change history says so). A requirement's status rolls up from the newest evidence of each of
+its test cases (and of its child requirements): failed if any current evidence failed, stale
+if any is stale, verified if every test case has passing current evidence, else not verified.
 
 The requirement-set file (fixtures/requirements/*.json) holds ``requirements``, ``test_legs``
 and ``test_cases``; loading it is keyed by identifier and saves only rows that differ, so
@@ -7,17 +16,30 @@ loading the same file twice changes nothing (and writes no history).
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from django.contrib.contenttypes.models import ContentType
+from django.core.exceptions import ValidationError
 from django.db import transaction
 
 from evstudy.sync import sync_row
-from requirements_db.choices import Comparator
+from requirements_db.choices import METRICS, Comparator, Verdict, VerificationStatus
 from requirements_db.history import acting_as
-from requirements_db.models import Requirement, TestCase, TestLeg
+from requirements_db.models import (
+    ChangeRecord,
+    Requirement,
+    TestCase,
+    TestLeg,
+    TestLog,
+    Verification,
+)
 
 _COMPARE = {
     Comparator.LE: lambda value, threshold: value <= threshold,
@@ -45,6 +67,255 @@ def verdict(test_case: TestCase, results: dict[str, Any]) -> bool | None:
     if not test_case.is_measurable or results.get(test_case.metric) is None:
         return None
     return meets(results[test_case.metric], test_case.comparator, test_case.threshold)
+
+
+def measured_value(test_case: TestCase, results: dict[str, Any]) -> float | None:
+    """The test case's metric in a result dict: at the top, or under the test case's test
+    (``all`` and ``range`` results are keyed by test)."""
+    metric = test_case.metric
+    value = results.get(metric)
+    if value is None and test_case.test and isinstance(results.get(test_case.test), dict):
+        value = results[test_case.test].get(metric)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value)
+
+
+# ---------------------------------------------------------------------------------------------
+# Test logs
+
+
+class TestLogError(ValueError):
+    """A test log file is invalid; ``line`` is the 1-based line at fault (0 if none)."""
+
+    __test__ = False
+
+    def __init__(self, message: str, line: int = 0):
+        self.line = line
+        self.message = message
+        super().__init__(f"line {line}: {message}" if line else message)
+
+
+def _log_value(metric: Any, value: Any, line: int) -> tuple[str, float]:
+    if metric not in METRICS:
+        raise TestLogError(f"unknown metric {metric!r} (one of {', '.join(METRICS)})", line)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise TestLogError(f"{metric}: {value!r} is not a number", line) from None
+    if isinstance(value, bool) or not math.isfinite(number):
+        raise TestLogError(f"{metric}: {value!r} is not a finite number", line)
+    return metric, number
+
+
+def parse_test_log(text: str, file_name: str = "") -> dict[str, float]:
+    """metric -> value of a test log: a CSV with header ``metric,value`` (more columns, such
+    as ``unit``, are allowed and ignored) or a JSON object ``{metric: value}`` (or
+    ``{"metrics": {...}}``). Raises TestLogError naming the line at fault."""
+    stripped = text.lstrip()
+    if file_name.lower().endswith(".json") or stripped.startswith(("{", "[")):
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise TestLogError(f"not valid JSON ({exc.msg})", exc.lineno) from None
+        if isinstance(data, dict) and isinstance(data.get("metrics"), dict):
+            data = data["metrics"]
+        if not isinstance(data, dict) or not data:
+            raise TestLogError("must be a JSON object of metric: value")
+        return dict(_log_value(metric, value, 0) for metric, value in data.items())
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        raise TestLogError("is empty")
+    header = [cell.strip() for cell in rows[0]]
+    if "metric" not in header or "value" not in header:
+        raise TestLogError("header must name the columns metric and value", 1)
+    metric_at, value_at = header.index("metric"), header.index("value")
+    values: dict[str, float] = {}
+    for line, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue
+        if len(row) < len(header):
+            raise TestLogError(f"has {len(row)} columns, the header {len(header)}", line)
+        metric, value = _log_value(row[metric_at].strip(), row[value_at].strip(), line)
+        if metric in values:
+            raise TestLogError(f"{metric} given twice", line)
+        values[metric] = value
+    if not values:
+        raise TestLogError("has no values")
+    return values
+
+
+# ---------------------------------------------------------------------------------------------
+# Verification
+
+
+def _judge(test_case: TestCase, value: float) -> str:
+    return (
+        Verdict.PASSED
+        if meets(value, test_case.comparator, test_case.threshold)
+        else (Verdict.FAILED)
+    )
+
+
+def _check_measurable(test_case: TestCase) -> None:
+    if not test_case.is_measurable:
+        raise ValidationError(
+            {"test_case": f"{test_case.identifier} has no metric, comparator and threshold"}
+        )
+
+
+@transaction.atomic
+def verify_with_run(
+    test_case: TestCase, run: Any, *, user: Any = None, note: str = ""
+) -> Verification:
+    """Attach a succeeded run to a test case and judge it (ValidationError names the field)."""
+    _check_measurable(test_case)
+    if run.status != "succeeded":
+        raise ValidationError({"run": f"has not succeeded (it is {run.status})"})
+    value = measured_value(test_case, run.results or {})
+    if value is None:
+        raise ValidationError(
+            {"run": f"a {run.test} run has no {test_case.metric} result for {test_case.identifier}"}
+        )
+    return _create(test_case, value, run=run, user=user, note=note)
+
+
+@transaction.atomic
+def verify_with_test_log(
+    test_case: TestCase, test_log: TestLog, *, user: Any = None, note: str = ""
+) -> Verification:
+    """Attach an uploaded test log to a test case and judge it."""
+    _check_measurable(test_case)
+    value = measured_value(test_case, test_log.values or {})
+    if value is None:
+        raise ValidationError({"test_log": f"has no {test_case.metric} value"})
+    return _create(test_case, value, test_log=test_log, user=user, note=note)
+
+
+def _create(test_case: TestCase, value: float, *, user: Any, note: str, **source: Any):
+    verification = Verification(
+        test_case=test_case,
+        metric=test_case.metric,
+        comparator=test_case.comparator,
+        threshold=test_case.threshold,
+        unit=test_case.unit,
+        measured_value=value,
+        verdict=_judge(test_case, value),
+        created_by=user if getattr(user, "is_authenticated", False) else None,
+        note=note,
+        **source,
+    )
+    verification.full_clean()
+    verification.save()
+    return verification
+
+
+def _changed_after(instances: Iterable[Any], moment: Any) -> list[Any]:
+    """Those of ``instances`` whose change history has an entry after ``moment``."""
+    instances = list(instances)
+    if not instances:
+        return []
+    content_type = ContentType.objects.get_for_model(type(instances[0]))
+    changed = set(
+        ChangeRecord.objects.filter(
+            content_type=content_type,
+            object_id__in=[str(i.pk) for i in instances],
+            changed_at__gt=moment,
+        ).values_list("object_id", flat=True)
+    )
+    return [i for i in instances if str(i.pk) in changed]
+
+
+def staleness(verification: Verification) -> list[str]:
+    """Why a piece of evidence is no longer current (empty when it is current)."""
+    from tradestudy.jobs import simcore_version
+
+    reasons = []
+    run = verification.run
+    if run is not None:
+        if run.architecture.to_spec() != run.spec:
+            reasons.append(f"architecture {run.architecture.name!r} changed after the run")
+        if run.simcore_version != simcore_version():
+            reasons.append(
+                f"simcore changed after the run ({run.simcore_version or 'unknown'} -> "
+                f"{simcore_version()})"
+            )
+    test_case = verification.test_case
+    if _changed_after([test_case], verification.judged_at):
+        reasons.append(f"test case {test_case.identifier} changed after the verdict")
+    for requirement in _changed_after(test_case.requirements.all(), verification.judged_at):
+        reasons.append(f"requirement {requirement.identifier} changed after the verdict")
+    return reasons
+
+
+@dataclass
+class CaseEvidence:
+    """A test case with its newest evidence and what that evidence says."""
+
+    test_case: TestCase
+    verification: Verification | None
+    stale_reasons: list[str] = field(default_factory=list)
+
+    @property
+    def status(self) -> str:
+        if self.verification is None:
+            return VerificationStatus.NOT_VERIFIED
+        if self.stale_reasons:
+            return VerificationStatus.STALE
+        if self.verification.verdict == Verdict.FAILED:
+            return VerificationStatus.FAILED
+        return VerificationStatus.VERIFIED
+
+
+@dataclass
+class RequirementStatus:
+    requirement: Requirement
+    status: str
+    cases: list[CaseEvidence]
+    children: list[RequirementStatus]
+
+
+def roll_up(statuses: Iterable[str]) -> str:
+    """failed > stale > not verified > verified; nothing to go on is not verified."""
+    statuses = list(statuses)
+    for status in (VerificationStatus.FAILED, VerificationStatus.STALE):
+        if status in statuses:
+            return status
+    if not statuses or VerificationStatus.NOT_VERIFIED in statuses:
+        return VerificationStatus.NOT_VERIFIED
+    return VerificationStatus.VERIFIED
+
+
+def case_evidence(test_case: TestCase) -> CaseEvidence:
+    newest = (
+        test_case.verifications.select_related("run__architecture", "test_log")
+        .order_by("-judged_at", "-id")
+        .first()
+    )
+    return CaseEvidence(test_case, newest, staleness(newest) if newest else [])
+
+
+def requirement_status(
+    requirement: Requirement, _seen: frozenset = frozenset()
+) -> RequirementStatus:
+    """The requirement's status from its test cases' newest evidence and its children's."""
+    seen = _seen | {requirement.pk}
+    cases = [case_evidence(tc) for tc in requirement.test_cases.order_by("identifier")]
+    children = [
+        requirement_status(child, seen)
+        for child in requirement.children.order_by("identifier")
+        if child.pk not in seen
+    ]
+    status = roll_up([c.status for c in cases] + [c.status for c in children])
+    return RequirementStatus(requirement, status, cases, children)
+
+
+def status_counts(requirements: Iterable[Requirement] | None = None) -> dict[str, int]:
+    """How many requirements are in each status (every status listed, zeros included)."""
+    counts = {status: 0 for status in VerificationStatus.values}
+    for requirement in requirements if requirements is not None else Requirement.objects.all():
+        counts[requirement_status(requirement).status] += 1
+    return counts
 
 
 REQUIREMENT_FIELDS = (

@@ -2,5 +2,6 @@
 
 from .history import ChangeRecord
 from .requirements import Requirement, TestCase, TestLeg
+from .verification import TestLog, Verification
 
-__all__ = ["ChangeRecord", "Requirement", "TestCase", "TestLeg"]
+__all__ = ["ChangeRecord", "Requirement", "TestCase", "TestLeg", "TestLog", "Verification"]
