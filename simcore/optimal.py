@@ -447,47 +447,30 @@ def _plan_from_rows(rows) -> CyclePlan:
     )  # fmt: skip
 
 
-def solve_global_split(vehicle, plan: CyclePlan, lam: float, start_nm: np.ndarray):
-    """Minimise J over the split sequence with CasADi/IPOPT from ``start_nm`` (a local solve of a
-    smooth reformulation: |x| as slacks s >= x, s >= -x)."""
+_GO_SOLVERS: dict = {}
+
+
+def _go_solver(n: int):
+    """The IPOPT solver of the whole-cycle problem for n steps, built once per cycle length: the
+    per-step power coefficients are parameters, fixed steps have a zero-width bound."""
+    if n in _GO_SOLVERS:
+        return _GO_SOLVERS[n]
     import casadi as ca
 
-    fm, rm = UnitModel(vehicle.front), UnitModel(vehicle.rear)
-    if not ((fm.quadratic or not fm.present) and (rm.quadratic or not rm.present)):
-        return None  # tabulated maps: keep the best causal sequence
-    idx = np.nonzero(plan.free)[0]
-    m = idx.size
-    if m == 0:
-        return start_nm.copy()
-    n = plan.dt_s.size
-    # per-step power as a quadratic in the step's variable (constants for fixed steps)
-    coef = np.zeros((n, 6))  # af, bf, cf, ar, br, cr in terms of u_f
-    for k in idx:
-        gen = plan.total_nm[k] < 0.0
-        af, bf, cf = fm.coefficients(plan.w_front_radps[k], gen)
-        ar, br, cr = rm.coefficients(plan.w_rear_radps[k], gen)
-        U = plan.total_nm[k]
-        # P_r(U - u) = ar u^2 - (2 ar U + br) u + ar U^2 + br U + cr
-        coef[k] = (af, bf, cf, ar, -(2.0 * ar * U + br), ar * U * U + br * U + cr)
-    # u_f of every step as an expression: the variable at free steps, 0 elsewhere
-    x = ca.SX.sym("x", m)
-    xs = [0.0] * n
-    for j, k in enumerate(idx):
-        xs[k] = x[j]
-    xa = ca.vertcat(*xs)
-    fixed_f = np.where(plan.free, 0.0, plan.power_front_w)
-    fixed_r = np.where(plan.free, 0.0, plan.power_rear_w)
-    # powers in kW: keeps IPOPT's scaling near 1
-    pf = (ca.DM(coef[:, 0]) * xa**2 + ca.DM(coef[:, 1]) * xa + ca.DM(coef[:, 2] + fixed_f)) / 1e3
-    pr = (ca.DM(coef[:, 3]) * xa**2 + ca.DM(coef[:, 4]) * xa + ca.DM(coef[:, 5] + fixed_r)) / 1e3
+    x = ca.SX.sym("x", n)
     sf = ca.SX.sym("sf", n)
     sr = ca.SX.sym("sr", n)
+    p = ca.SX.sym("p", 7 * n)
+    af, bf, cf, ar, br, cr, dt = (p[i * n : (i + 1) * n] for i in range(7))
+    # powers in kW keep IPOPT's scaling near 1
+    pf = (af * x**2 + bf * x + cf) / 1e3
+    pr = (ar * x**2 + br * x + cr) / 1e3
     dpf = pf - ca.vertcat(0.0, pf[:-1])
     dpr = pr - ca.vertcat(0.0, pr[:-1])
-    dt = ca.DM(plan.dt_s)
+    lam = ca.SX.sym("lam")
     obj = ca.dot(dt, pf + pr + lam * (sf + sr))
     g = ca.vertcat(sf - dpf, sf + dpf, sr - dpr, sr + dpr)
-    nlp = {"x": ca.vertcat(x, sf, sr), "f": obj, "g": g}
+    nlp = {"x": ca.vertcat(x, sf, sr), "p": ca.vertcat(p, lam), "f": obj, "g": g}
     opts = {
         "ipopt.print_level": 0,
         "print_time": 0,
@@ -495,16 +478,47 @@ def solve_global_split(vehicle, plan: CyclePlan, lam: float, start_nm: np.ndarra
         "ipopt.tol": 1e-8,
         "ipopt.max_iter": GO_MAX_ITERATIONS,
     }
-    solver = ca.nlpsol("go", "ipopt", nlp, opts)
+    _GO_SOLVERS[n] = ca.nlpsol("go", "ipopt", nlp, opts)
+    return _GO_SOLVERS[n]
+
+
+def solve_global_split(vehicle, plan: CyclePlan, lam: float, start_nm: np.ndarray):
+    """Minimise J over the split sequence with CasADi/IPOPT from ``start_nm``: a local solve of
+    the smooth reformulation with slacks (s >= dP, s >= -dP in place of |dP|). Returns None for
+    tabulated loss maps (no quadratic form)."""
+    fm, rm = UnitModel(vehicle.front), UnitModel(vehicle.rear)
+    if not ((fm.quadratic or not fm.present) and (rm.quadratic or not rm.present)):
+        return None
+    n = plan.dt_s.size
+    idx = np.nonzero(plan.free)[0]
+    if idx.size == 0:
+        return start_nm.copy()
+    coef = np.zeros((7, n))  # af, bf, cf, ar, br, cr (P_r in terms of u_f), dt
+    coef[2] = np.where(plan.free, 0.0, plan.power_front_w)
+    coef[5] = np.where(plan.free, 0.0, plan.power_rear_w)
+    coef[6] = plan.dt_s
+    for k in idx:
+        gen = plan.total_nm[k] < 0.0
+        af, bf, cf = fm.coefficients(plan.w_front_radps[k], gen)
+        ar, br, cr = rm.coefficients(plan.w_rear_radps[k], gen)
+        U = plan.total_nm[k]
+        # P_r(U - u) = ar u^2 - (2 ar U + br) u + ar U^2 + br U + cr
+        coef[:6, k] = (af, bf, cf, ar, -(2.0 * ar * U + br), ar * U * U + br * U + cr)
+    solver = _go_solver(n)
     p0f, p0r = plan_powers(vehicle, plan, start_nm)
     s0f = np.abs(np.diff(p0f, prepend=0.0)) / 1e3
     s0r = np.abs(np.diff(p0r, prepend=0.0)) / 1e3
-    x0 = np.concatenate([start_nm[idx], s0f, s0r])
-    lbx = np.concatenate([plan.lo_nm[idx], np.zeros(2 * n)])
-    ubx = np.concatenate([plan.hi_nm[idx], np.full(2 * n, np.inf)])
-    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=0.0, ubg=np.inf)
+    lo = np.where(plan.free, plan.lo_nm, 0.0)
+    hi = np.where(plan.free, plan.hi_nm, 0.0)
+    x0 = np.concatenate([np.clip(start_nm, lo, hi), s0f, s0r])
+    lbx = np.concatenate([lo, np.zeros(2 * n)])
+    ubx = np.concatenate([hi, np.full(2 * n, np.inf)])
+    sol = solver(
+        x0=x0, p=np.concatenate([coef.ravel(), [lam]]), lbx=lbx, ubx=ubx, lbg=0.0, ubg=np.inf
+    )
     out = start_nm.copy()
-    out[idx] = np.clip(np.asarray(sol["x"]).ravel()[:m], plan.lo_nm[idx], plan.hi_nm[idx])
+    x = np.asarray(sol["x"]).ravel()[:n]
+    out[idx] = np.clip(x[idx], plan.lo_nm[idx], plan.hi_nm[idx])
     return out
 
 
