@@ -1,4 +1,5 @@
-"""The command line: ``python -m simcore run SPEC.json --test TEST [...] --json``.
+"""The command line: ``python -m simcore run SPEC.json --test TEST [...] --json`` and
+``python -m simcore bench [--repeats N] [--quick]`` (see :mod:`simcore.bench`).
 
 Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
 """
@@ -33,6 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-regen", action="store_true", help="positive torque only")
     run.add_argument("--cycle-file", help="drive-cycle CSV replacing the energy test's trace")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    bench = sub.add_parser("bench", help="time the core: strategies, UO table, reference study")
+    bench.add_argument("--repeats", type=int, default=7, help="runs per median (default 7)")
+    bench.add_argument("--quick", action="store_true", help="one repeat, one vehicle in the study")
     return parser
 
 
@@ -81,6 +85,13 @@ def _print_table(out: dict, indent: str = "") -> None:
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
+        if args.command == "bench":
+            from .bench import print_bench, run_bench
+
+            if args.repeats < 1:
+                raise SimcoreInputError("--repeats: must be at least 1")
+            print_bench(run_bench(args.repeats, args.quick))
+            return 0
         out = _finite(_run(args))
     except SimcoreInputError as exc:
         print(f"simcore: error: {exc}", file=sys.stderr)
