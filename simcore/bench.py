@@ -39,6 +39,7 @@ VEHICLES_DIR = Path(__file__).resolve().parent.parent / "fixtures" / "vehicles"
 ARCH1 = "arch1_efad_idm190_awd.json"
 BENCH_CYCLES = ("udds", "hwfet")
 DEFAULT_REPEATS = 7
+FASTSIM_BOLT_RESOURCES = ("2020 Chevrolet Bolt EV.yaml", "2020 Chevrolet Bolt EV thrml.yaml")
 
 
 def _pin_to_one_core() -> None:
@@ -103,7 +104,10 @@ def time_fastsim_bolt_udds(repeats: int = DEFAULT_REPEATS):
     except ImportError:
         return None
     try:
-        veh = fsim.Vehicle.from_resource("2020 Chevrolet Bolt EV.yaml")
+        # FASTSim 3.1 ships the Bolt with its thermal model; earlier builds without it
+        names = {str(p) for p in fsim.Vehicle.list_resources()}
+        bolt = next(n for n in FASTSIM_BOLT_RESOURCES if n in names)
+        veh = fsim.Vehicle.from_resource(bolt)
         cyc = fsim.Cycle.from_resource("udds.csv")
 
         def run():
@@ -111,7 +115,7 @@ def time_fastsim_bolt_udds(repeats: int = DEFAULT_REPEATS):
 
         run()
         return 1e3 * _median_s(run, repeats)
-    except Exception:  # an API other than FASTSim 3's: report it as unavailable
+    except Exception:  # no Bolt or an API other than FASTSim 3's: report it as unavailable
         return None
 
 
