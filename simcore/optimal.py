@@ -198,15 +198,22 @@ def _solve_numeric(cost, total, lo, hi, front, rear, w_f, w_r, lam, prev_f_w, pr
 class UOTable:
     """Loss-optimal front effective torque over (wheel speed, total effective axle torque).
 
-    Built on the ideal envelopes (no derate, full bus voltage); at run time the interpolated split
-    is used when it lies within the step's own limits, else the step is re-solved exactly (for the
-    convex coefficient model that is the same as clipping). ``front_share`` = front / total.
+    For the coefficient loss model (``convex``) the table holds the stationary point of the loss
+    in each mode, before any limit: it is exactly bilinear in (speed, total), so interpolation
+    adds no error, and because the cost is a convex function of the split, clipping it to the
+    step's own limits (envelope, derate, adhesion, bus voltage) gives the exact constrained
+    optimum. For tabulated loss maps the table holds the optimum on the ideal envelopes and a step
+    whose limits exclude it is re-solved directly. ``front_share`` is the share of the split on
+    the ideal envelopes (``envelope_lo_nm`` .. ``envelope_hi_nm``).
     """
 
     wheel_speed_radps: np.ndarray  # uniform, from 0
     total_nm: np.ndarray  # uniform on each side of 0: [-regen max .. 0 .. drive max]
     front_nm: np.ndarray  # shape (speeds, totals)
     n_neg: int
+    envelope_lo_nm: np.ndarray
+    envelope_hi_nm: np.ndarray
+    convex: bool
     build_time_s: float = 0.0
 
     def __post_init__(self):
@@ -220,7 +227,8 @@ class UOTable:
     @property
     def front_share(self) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.total_nm != 0.0, self.front_nm / self.total_nm, 0.0)
+            front = np.clip(self.front_nm, self.envelope_lo_nm, self.envelope_hi_nm)
+            return np.where(self.total_nm != 0.0, front / self.total_nm, 0.0)
 
     def front(self, wheel_speed_radps: float, total: float) -> float:
         """Bilinear interpolation (clamped at the table's edges)."""
@@ -322,7 +330,7 @@ def build_uo_table(vehicle, use_cache: bool = True) -> UOTable:
         den = 2.0 * (af + ar)
         with np.errstate(divide="ignore", invalid="ignore"):
             x = np.where(den > 0, (2.0 * ar * U + br - bf) / den, lo)
-        table = np.clip(x, lo, hi)
+        table = x
     else:
         table = np.empty_like(lo)
         for i, w in enumerate(ws):
@@ -330,7 +338,7 @@ def build_uo_table(vehicle, use_cache: bool = True) -> UOTable:
             wr = vehicle.rear.gear_ratio * w if rear.present else 0.0
             for j, u in enumerate(totals):
                 table[i, j] = solve_split(u, lo[i, j], hi[i, j], front, rear, wf, wr)
-    out = UOTable(ws, totals, table, n, time.perf_counter() - started)
+    out = UOTable(ws, totals, table, n, lo, hi, quad, time.perf_counter() - started)
     if use_cache:
         _CACHE[key] = out
     return out

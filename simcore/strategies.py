@@ -194,7 +194,9 @@ class UnpenalisedOptimal(Strategy):
         if hi - lo <= 1e-12:
             return lo, total - lo
         u = self.table.front(ctx.speed_mps / self.radius_m, total)
-        if not lo <= u <= hi:
+        if self.table.convex:
+            u = min(max(u, lo), hi)
+        elif not lo <= u <= hi:
             u = solve_split(
                 total, lo, hi, self.front_model, self.rear_model,
                 ctx.motor_speed_front_radps, ctx.motor_speed_rear_radps,
@@ -208,6 +210,8 @@ class UnpenalisedOptimal(Strategy):
         lo = np.maximum(np.maximum(lo_f, total - hi_r), np.minimum(total, 0.0))
         hi = np.minimum(np.minimum(hi_f, total - lo_r), np.maximum(total, 0.0))
         u = self.table.front_cycle(speed / veh.radius_m, total)
+        if self.table.convex:
+            u = np.minimum(np.maximum(u, lo), hi)
         # the table's split outside this step's limits: re-solve the step exactly
         bad = np.nonzero(steps & (hi - lo > 1e-12) & ((u < lo) | (u > hi)))[0]
         for k in bad:

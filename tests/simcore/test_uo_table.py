@@ -22,7 +22,7 @@ def test_table_matches_direct_solve_at_random_points():
     front, rear = UnitModel(veh.front), UnitModel(veh.rear)
     rng = np.random.default_rng(3)
     worst = 0.0
-    for _ in range(400):
+    for _ in range(1000):
         w = rng.uniform(0.5, table.wheel_speed_radps[-1])
         lo_f, hi_f, lo_r, hi_r = (float(x) for x in _envelope_limits(veh, np.array(w)))
         total = rng.uniform(lo_f + lo_r, hi_f + hi_r)
