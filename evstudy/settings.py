@@ -166,4 +166,10 @@ SPECTACULAR_SETTINGS = {
     "SERVE_PERMISSIONS": ["rest_framework.permissions.AllowAny"],
     "SERVE_AUTHENTICATION": [],
     "COMPONENT_SPLIT_REQUEST": True,
+    "ENUM_NAME_OVERRIDES": {
+        "RunStatusEnum": "tradestudy.choices.RunStatus",
+        "SimTestEnum": "tradestudy.choices.SimTest",
+        "StrategyEnum": "simcore.spec.STRATEGIES",
+        "VerificationStatusEnum": "requirements_db.choices.VerificationStatus",
+    },
 }

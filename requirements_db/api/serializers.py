@@ -1,0 +1,170 @@
+"""Serializers of the requirements_db API."""
+
+from __future__ import annotations
+
+from django.urls import reverse
+from drf_spectacular.utils import extend_schema_field
+from rest_framework import serializers
+
+from evstudy.api.serializers import ModelCleanSerializer
+from requirements_db.models import (
+    ChangeRecord,
+    Requirement,
+    TestCase,
+    TestLeg,
+    TestLog,
+    Verification,
+)
+from requirements_db.services import TestLogError, _log_value, staleness
+from tradestudy.models import Run
+
+
+class RequirementSerializer(ModelCleanSerializer):
+    status = serializers.SerializerMethodField(help_text="verified, failed, not_verified, stale")
+    test_cases = serializers.PrimaryKeyRelatedField(many=True, read_only=True)
+    links = serializers.SerializerMethodField()
+
+    class Meta:
+        model = Requirement
+        fields = "__all__"
+
+    @extend_schema_field(
+        serializers.ChoiceField(choices=["verified", "failed", "not_verified", "stale"])
+    )
+    def get_status(self, obj) -> str:
+        statuses = self.context.get("statuses")
+        if statuses is not None and obj.pk in statuses:
+            return statuses[obj.pk]
+        from requirements_db.services import requirement_status
+
+        return requirement_status(obj).status
+
+    @extend_schema_field({"type": "object", "additionalProperties": {"type": "string"}})
+    def get_links(self, obj) -> dict:
+        return {
+            "self": reverse("api:requirement-detail", args=[obj.pk]),
+            "evidence": reverse("api:requirement-evidence", args=[obj.pk]),
+            "history": reverse("api:requirement-history", args=[obj.pk]),
+        }
+
+
+class TestLegSerializer(ModelCleanSerializer):
+    class Meta:
+        model = TestLeg
+        fields = "__all__"
+
+
+class TestCaseSerializer(ModelCleanSerializer):
+    requirements = serializers.PrimaryKeyRelatedField(
+        many=True, queryset=Requirement.objects.all(), required=False
+    )
+
+    class Meta:
+        model = TestCase
+        fields = "__all__"
+
+
+class ChangeRecordSerializer(serializers.ModelSerializer):
+    class Meta:
+        model = ChangeRecord
+        fields = ["id", "action", "changes", "changed_by_name", "changed_at"]
+        read_only_fields = fields
+
+
+class TestLogSerializer(serializers.ModelSerializer):
+    class Meta:
+        model = TestLog
+        fields = "__all__"
+        read_only_fields = ["uploaded_by", "created_at", "file_name"]
+
+    def validate_values(self, value):
+        if not isinstance(value, dict) or not value:
+            raise serializers.ValidationError("must be an object of metric: value")
+        try:
+            return dict(_log_value(metric, number, 0) for metric, number in value.items())
+        except TestLogError as exc:
+            raise serializers.ValidationError(str(exc)) from None
+
+
+class TestLogUploadSerializer(serializers.Serializer):
+    name = serializers.CharField(max_length=200)
+    description = serializers.CharField(required=False, allow_blank=True, default="")
+    architecture = serializers.IntegerField(required=False, allow_null=True, default=None)
+    file = serializers.FileField(help_text="CSV with columns metric,value or a JSON object")
+
+
+class VerificationSerializer(serializers.ModelSerializer):
+    run = serializers.PrimaryKeyRelatedField(
+        queryset=Run.objects.all(), required=False, allow_null=True
+    )
+    test_log = serializers.PrimaryKeyRelatedField(
+        queryset=TestLog.objects.all(), required=False, allow_null=True
+    )
+    stale = serializers.SerializerMethodField()
+    stale_reasons = serializers.SerializerMethodField()
+
+    class Meta:
+        model = Verification
+        fields = [
+            "id",
+            "test_case",
+            "run",
+            "test_log",
+            "note",
+            "metric",
+            "comparator",
+            "threshold",
+            "unit",
+            "measured_value",
+            "verdict",
+            "stale",
+            "stale_reasons",
+            "judged_at",
+            "created_by",
+        ]
+        read_only_fields = [
+            "metric",
+            "comparator",
+            "threshold",
+            "unit",
+            "measured_value",
+            "verdict",
+            "judged_at",
+            "created_by",
+        ]
+
+    def _reasons(self, obj) -> list[str]:
+        cache = self.context.setdefault("stale_cache", {})
+        if obj.pk not in cache:
+            cache[obj.pk] = staleness(obj)
+        return cache[obj.pk]
+
+    def get_stale(self, obj) -> bool:
+        return bool(self._reasons(obj))
+
+    def get_stale_reasons(self, obj) -> list[str]:
+        return self._reasons(obj)
+
+    def validate(self, attrs):
+        if bool(attrs.get("run")) == bool(attrs.get("test_log")):
+            raise serializers.ValidationError(
+                {"non_field_errors": ["give either a run or a test_log"]}
+            )
+        return attrs
+
+
+class EvidenceCaseSerializer(serializers.Serializer):
+    test_case = serializers.IntegerField()
+    identifier = serializers.CharField()
+    criterion = serializers.CharField()
+    status = serializers.CharField()
+    verification = VerificationSerializer(allow_null=True)
+    architecture = serializers.CharField(allow_null=True)
+
+
+class EvidenceSerializer(serializers.Serializer):
+    requirement = serializers.IntegerField()
+    identifier = serializers.CharField()
+    status = serializers.CharField()
+    cases = EvidenceCaseSerializer(many=True)
+    children = serializers.ListField(child=serializers.DictField())

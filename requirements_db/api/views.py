@@ -1,0 +1,263 @@
+"""Viewsets of the requirements_db API; changes made through it are attributed to the
+token's user in the change history."""
+
+from __future__ import annotations
+
+from django.db import transaction
+from drf_spectacular.types import OpenApiTypes
+from drf_spectacular.utils import OpenApiParameter, OpenApiResponse, extend_schema
+from rest_framework import mixins, parsers, status, viewsets
+from rest_framework.decorators import action
+from rest_framework.exceptions import ValidationError
+from rest_framework.response import Response
+
+from evstudy.api.filters import Filter
+from evstudy.api.permissions import DeleteOwnOrStaff
+from requirements_db.choices import (
+    Category,
+    TestLegKind,
+    Verdict,
+    VerificationMethod,
+    VerificationStatus,
+    VModelLevel,
+)
+from requirements_db.history import acting_as, history_of
+from requirements_db.models import Requirement, TestCase, TestLeg, TestLog, Verification
+from requirements_db.services import (
+    TestLogError,
+    parse_test_log,
+    requirement_status,
+    status_counts,
+    verify_with_run,
+    verify_with_test_log,
+)
+from tradestudy.models import Architecture
+
+from . import serializers as s
+
+
+class HistoryAttributionMixin:
+    """Saves inside acting_as(request.user): the history middleware runs before DRF has
+    authenticated a token, so it cannot attribute API changes itself."""
+
+    def perform_create(self, serializer):
+        with acting_as(self.request.user):
+            serializer.save()
+
+    def perform_update(self, serializer):
+        with acting_as(self.request.user), transaction.atomic():
+            serializer.save()
+
+    def perform_destroy(self, instance):
+        with acting_as(self.request.user):
+            instance.delete()
+
+    @extend_schema(responses={200: s.ChangeRecordSerializer(many=True)})
+    @action(detail=True, pagination_class=None)
+    def history(self, request, pk=None):
+        """The change history of this row, newest first."""
+        return Response(s.ChangeRecordSerializer(history_of(self.get_object()), many=True).data)
+
+
+class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
+    queryset = Requirement.objects.prefetch_related("test_cases")
+    serializer_class = s.RequirementSerializer
+    query_filters = {
+        "category": Filter("category", choices=tuple(Category.values)),
+        "verification_method": Filter(
+            "verification_method", choices=tuple(VerificationMethod.values)
+        ),
+        "vmodel_level": Filter("vmodel_level", choices=tuple(VModelLevel.values)),
+        "parent": Filter("parent_id", int),
+        "identifier": Filter("identifier"),
+    }
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "status",
+                OpenApiTypes.STR,
+                enum=VerificationStatus.values,
+                description="only requirements with this verification status",
+            )
+        ]
+    )
+    def list(self, request, *args, **kwargs):
+        return super().list(request, *args, **kwargs)
+
+    def filter_queryset(self, queryset):
+        queryset = super().filter_queryset(queryset)
+        wanted = self.request.query_params.get("status") if self.action == "list" else None
+        if wanted:
+            if wanted not in VerificationStatus.values:
+                raise ValidationError(
+                    {"status": [f"must be one of {', '.join(VerificationStatus.values)}"]}
+                )
+            statuses = {r.pk: requirement_status(r).status for r in queryset}
+            self._statuses = statuses
+            queryset = queryset.filter(pk__in=[pk for pk, st in statuses.items() if st == wanted])
+        return queryset
+
+    def get_serializer_context(self):
+        context = super().get_serializer_context()
+        context["statuses"] = getattr(self, "_statuses", None)
+        return context
+
+    @extend_schema(
+        responses={
+            200: OpenApiResponse(
+                {"type": "object", "additionalProperties": {"type": "integer"}},
+                "requirements per status",
+            )
+        }
+    )
+    @action(detail=False, url_path="status-counts", pagination_class=None)
+    def status_counts(self, request):
+        """How many requirements are verified, failed, not verified and stale."""
+        return Response(status_counts(self.filter_queryset(self.get_queryset())))
+
+    @extend_schema(responses={200: s.EvidenceSerializer})
+    @action(detail=True)
+    def evidence(self, request, pk=None):
+        """The evidence chain: requirement -> test cases -> newest result -> architecture."""
+        return Response(evidence_body(requirement_status(self.get_object()), self))
+
+
+def evidence_body(status_: object, view) -> dict:
+    context = view.get_serializer_context()
+    cases = []
+    for case in status_.cases:
+        verification = case.verification
+        architecture = None
+        if verification is not None and verification.run_id:
+            architecture = verification.run.architecture.name
+        elif verification is not None and verification.test_log.architecture_id:
+            architecture = verification.test_log.architecture.name
+        cases.append(
+            {
+                "test_case": case.test_case.pk,
+                "identifier": case.test_case.identifier,
+                "criterion": case.test_case.criterion_text,
+                "status": case.status,
+                "verification": s.VerificationSerializer(verification, context=context).data
+                if verification
+                else None,
+                "architecture": architecture,
+            }
+        )
+    return {
+        "requirement": status_.requirement.pk,
+        "identifier": status_.requirement.identifier,
+        "status": status_.status,
+        "cases": cases,
+        "children": [evidence_body(child, view) for child in status_.children],
+    }
+
+
+class TestLegViewSet(viewsets.ModelViewSet):
+    queryset = TestLeg.objects.all()
+    serializer_class = s.TestLegSerializer
+    query_filters = {"kind": Filter("kind", choices=tuple(TestLegKind.values))}
+
+
+class TestCaseViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
+    queryset = TestCase.objects.prefetch_related("requirements")
+    serializer_class = s.TestCaseSerializer
+    query_filters = {
+        "leg": Filter("leg_id", int),
+        "test": Filter("test"),
+        "requirement": Filter("requirements__id", int),
+    }
+
+
+class TestLogViewSet(
+    mixins.CreateModelMixin,
+    mixins.ListModelMixin,
+    mixins.RetrieveModelMixin,
+    mixins.DestroyModelMixin,
+    viewsets.GenericViewSet,
+):
+    queryset = TestLog.objects.all()
+    serializer_class = s.TestLogSerializer
+    query_filters = {"architecture": Filter("architecture_id", int)}
+
+    def perform_create(self, serializer):
+        serializer.save(uploaded_by=self.request.user)
+
+    @extend_schema(
+        request={"multipart/form-data": s.TestLogUploadSerializer},
+        responses={201: s.TestLogSerializer},
+    )
+    @action(detail=False, methods=["post"], parser_classes=[parsers.MultiPartParser])
+    def upload(self, request):
+        """Upload a test log file (CSV metric,value or JSON); errors name the line."""
+        upload = s.TestLogUploadSerializer(data=request.data)
+        upload.is_valid(raise_exception=True)
+        data = upload.validated_data
+        architecture = None
+        if data["architecture"] is not None:
+            architecture = Architecture.objects.filter(pk=data["architecture"]).first()
+            if architecture is None:
+                raise ValidationError({"architecture": [f"no architecture {data['architecture']}"]})
+        try:
+            text = data["file"].read().decode("utf-8-sig")
+            values = parse_test_log(text, data["file"].name or "")
+        except UnicodeDecodeError:
+            raise ValidationError({"file": ["must be UTF-8 text"]}) from None
+        except TestLogError as exc:
+            raise ValidationError({"file": [str(exc)]}) from None
+        log = TestLog.objects.create(
+            name=data["name"],
+            description=data["description"],
+            values=values,
+            file_name=(data["file"].name or "")[:255],
+            architecture=architecture,
+            uploaded_by=request.user,
+        )
+        return Response(
+            s.TestLogSerializer(log).data,
+            status=status.HTTP_201_CREATED,
+            headers={"Location": f"/api/v1/test-logs/{log.pk}/"},
+        )
+
+
+class VerificationViewSet(
+    mixins.CreateModelMixin,
+    mixins.ListModelMixin,
+    mixins.RetrieveModelMixin,
+    mixins.DestroyModelMixin,
+    viewsets.GenericViewSet,
+):
+    """Evidence: POST a test case with a run or a test log; the verdict is computed."""
+
+    queryset = Verification.objects.select_related("test_case", "run__architecture", "test_log")
+    serializer_class = s.VerificationSerializer
+    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    query_filters = {
+        "test_case": Filter("test_case_id", int),
+        "requirement": Filter("test_case__requirements__id", int),
+        "verdict": Filter("verdict", choices=tuple(Verdict.values)),
+    }
+
+    def perform_create(self, serializer):
+        data = serializer.validated_data
+        if data.get("run") is not None:
+            serializer.instance = verify_with_run(
+                data["test_case"], data["run"], user=self.request.user, note=data.get("note", "")
+            )
+        else:
+            serializer.instance = verify_with_test_log(
+                data["test_case"],
+                data["test_log"],
+                user=self.request.user,
+                note=data.get("note", ""),
+            )
+
+
+ROUTES = [
+    ("requirements", RequirementViewSet, "requirement"),
+    ("test-legs", TestLegViewSet, "testleg"),
+    ("test-cases", TestCaseViewSet, "testcase"),
+    ("test-logs", TestLogViewSet, "testlog"),
+    ("verifications", VerificationViewSet, "verification"),
+]

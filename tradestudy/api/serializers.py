@@ -1,0 +1,446 @@
+"""Serializers of the tradestudy API."""
+
+from __future__ import annotations
+
+from django.urls import reverse
+from drf_spectacular.utils import extend_schema_field
+from rest_framework import serializers
+
+from evstudy.api.serializers import ModelCleanSerializer
+from simcore.spec import STRATEGIES
+from tradestudy.choices import RunStatus, SimTest
+from tradestudy.models import (
+    Architecture,
+    Battery,
+    DriveCycle,
+    DriveUnit,
+    RiskCase,
+    RiskMatrix,
+    RiskRating,
+    Run,
+    Study,
+    TradeOffCriterion,
+    TradeOffMatrix,
+    TradeOffScore,
+    VehicleBody,
+)
+
+# A study's runs are created in one request; this bounds what one request may ask for.
+MAX_RUNS_PER_STUDY = 1000
+PERFORMANCE_TESTS = ("ivm60", "50-70", "braking", "all")
+
+
+def api_path(name: str, *args) -> str:
+    return reverse(f"api:{name}", args=args)
+
+
+def strategy_error(strategy: str, test: str) -> str | None:
+    """Why a strategy cannot run a test (the non-causal optimum on a performance test)."""
+    from simcore.strategies import make_strategy
+
+    try:
+        causal = make_strategy(strategy).causal
+    except Exception:  # not implemented yet in simcore: the run will fail with its message
+        return None
+    if not causal and test in PERFORMANCE_TESTS:
+        return f"{strategy} is the non-causal whole-cycle optimum: energy cycles only, not {test}"
+    return None
+
+
+class StrategyField(serializers.ChoiceField):
+    """A strategy name in any case, stored as simcore spells it (upper case)."""
+
+    def __init__(self, **kwargs):
+        kwargs.setdefault(
+            "error_messages",
+            {"invalid_choice": f'"{{input}}" is not a strategy (one of {", ".join(STRATEGIES)})'},
+        )
+        super().__init__(choices=list(STRATEGIES), **kwargs)
+
+    def to_internal_value(self, data):
+        if isinstance(data, str):
+            data = data.upper()
+        return super().to_internal_value(data)
+
+
+# ---------------------------------------------------------------------------------------------
+# Library
+
+
+class DriveUnitSerializer(ModelCleanSerializer):
+    class Meta:
+        model = DriveUnit
+        fields = "__all__"
+
+
+class VehicleBodySerializer(ModelCleanSerializer):
+    class Meta:
+        model = VehicleBody
+        fields = "__all__"
+
+
+class BatterySerializer(ModelCleanSerializer):
+    class Meta:
+        model = Battery
+        fields = "__all__"
+
+
+class DriveCycleSummarySerializer(serializers.ModelSerializer):
+    samples = serializers.SerializerMethodField()
+    duration_s = serializers.FloatField(read_only=True)
+    distance_m = serializers.FloatField(read_only=True)
+
+    class Meta:
+        model = DriveCycle
+        fields = [
+            "id",
+            "name",
+            "description",
+            "source",
+            "samples",
+            "duration_s",
+            "distance_m",
+            "created_at",
+        ]
+
+    def get_samples(self, obj) -> int:
+        return len(obj.time_s or [])
+
+
+class DriveCycleSerializer(ModelCleanSerializer, DriveCycleSummarySerializer):
+    time_s = serializers.ListField(child=serializers.FloatField(), allow_empty=False)
+    speed_mps = serializers.ListField(child=serializers.FloatField(), allow_empty=False)
+    grade = serializers.ListField(child=serializers.FloatField(), required=False, allow_null=True)
+
+    class Meta(DriveCycleSummarySerializer.Meta):
+        fields = [*DriveCycleSummarySerializer.Meta.fields, "time_s", "speed_mps", "grade"]
+        read_only_fields = ["source"]
+
+
+class DriveCycleUploadSerializer(serializers.Serializer):
+    name = serializers.CharField(max_length=100)
+    description = serializers.CharField(required=False, allow_blank=True, default="")
+    file = serializers.FileField(help_text="CSV: time_s and speed_mps|speed_kph|speed_mph")
+
+
+# ---------------------------------------------------------------------------------------------
+# Architectures
+
+
+class ArchitectureSerializer(serializers.ModelSerializer):
+    layout = serializers.CharField(read_only=True)
+    strategy = serializers.CharField(read_only=True)
+    regen = serializers.BooleanField(read_only=True)
+    links = serializers.SerializerMethodField()
+
+    class Meta:
+        model = Architecture
+        fields = [
+            "id",
+            "name",
+            "layout",
+            "strategy",
+            "regen",
+            "body",
+            "battery",
+            "front_drive_unit",
+            "rear_drive_unit",
+            "controller",
+            "environment",
+            "notes",
+            "created_at",
+            "updated_at",
+            "links",
+        ]
+        read_only_fields = fields
+
+    @extend_schema_field(
+        {"type": "object", "properties": {"self": {"type": "string"}, "spec": {"type": "string"}}}
+    )
+    def get_links(self, obj) -> dict:
+        return {
+            "self": api_path("architecture-detail", obj.pk),
+            "spec": api_path("architecture-spec", obj.pk),
+        }
+
+
+# ---------------------------------------------------------------------------------------------
+# Runs
+
+
+def run_links(run: Run) -> dict[str, str]:
+    series = api_path("run-series", run.pk)
+    return {
+        "self": api_path("run-detail", run.pk),
+        "results": api_path("run-results", run.pk),
+        "results_csv": f"{api_path('run-results', run.pk)}?format=csv",
+        "series": series,
+        "series_csv": f"{series}?format=csv",
+        "spec": api_path("run-spec", run.pk),
+        "architecture": api_path("architecture-detail", run.architecture_id),
+    }
+
+
+LINKS_SCHEMA = {"type": "object", "additionalProperties": {"type": "string"}}
+
+
+class RunCreateSerializer(serializers.Serializer):
+    architecture = serializers.PrimaryKeyRelatedField(queryset=Architecture.objects.all())
+    test = serializers.ChoiceField(choices=SimTest.choices)
+    strategy = StrategyField(required=False, allow_blank=True, default="")
+    regen = serializers.BooleanField(required=False, allow_null=True, default=None)
+
+    def validate(self, attrs):
+        if attrs["strategy"]:
+            problem = strategy_error(attrs["strategy"], attrs["test"])
+            if problem:
+                raise serializers.ValidationError({"strategy": [problem]})
+        return attrs
+
+
+class RunSerializer(serializers.ModelSerializer):
+    study = serializers.SlugRelatedField(slug_field="uuid", read_only=True)
+    architecture_name = serializers.CharField(source="architecture.name", read_only=True)
+    links = serializers.SerializerMethodField()
+
+    class Meta:
+        model = Run
+        fields = [
+            "id",
+            "study",
+            "architecture",
+            "architecture_name",
+            "test",
+            "strategy",
+            "regen",
+            "status",
+            "progress",
+            "error",
+            "results",
+            "created_at",
+            "started_at",
+            "finished_at",
+            "wall_time_s",
+            "simcore_version",
+            "attempts",
+            "links",
+        ]
+        read_only_fields = fields
+
+    @extend_schema_field(LINKS_SCHEMA)
+    def get_links(self, obj) -> dict:
+        return run_links(obj)
+
+
+class RunSummarySerializer(RunSerializer):
+    class Meta(RunSerializer.Meta):
+        fields = [
+            "id",
+            "architecture",
+            "architecture_name",
+            "test",
+            "strategy",
+            "regen",
+            "status",
+            "progress",
+            "error",
+            "links",
+        ]
+        read_only_fields = fields
+
+
+class SeriesPartSerializer(serializers.Serializer):
+    part = serializers.CharField()
+    samples = serializers.IntegerField()
+    series = serializers.DictField(
+        child=serializers.ListField(child=serializers.FloatField()),
+        help_text="name -> values; per-step series have samples - 1 values",
+    )
+
+
+class RunSeriesSerializer(serializers.Serializer):
+    run = serializers.UUIDField()
+    parts = SeriesPartSerializer(many=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# Studies
+
+
+class StudyCreateSerializer(serializers.Serializer):
+    name = serializers.CharField(max_length=200, required=False)
+    description = serializers.CharField(required=False, allow_blank=True, default="")
+    architectures = serializers.PrimaryKeyRelatedField(
+        queryset=Architecture.objects.all(), many=True, allow_empty=False
+    )
+    tests = serializers.ListField(
+        child=serializers.ChoiceField(choices=SimTest.choices), allow_empty=False
+    )
+    strategies = serializers.ListField(
+        child=StrategyField(), required=False, default=list, help_text="empty: each spec's own"
+    )
+    regen = serializers.ListField(
+        child=serializers.BooleanField(),
+        required=False,
+        default=list,
+        help_text="e.g. [true, false]; empty: each spec's own",
+    )
+
+    def validate_name(self, value):
+        if Study.objects.filter(name=value).exists():
+            raise serializers.ValidationError("a study with this name already exists")
+        return value
+
+    def validate(self, attrs):
+        count = (
+            len(set(attrs["architectures"]))
+            * len(attrs["tests"])
+            * max(1, len(attrs["strategies"]))
+            * max(1, len(attrs["regen"]))
+        )
+        if count > MAX_RUNS_PER_STUDY:
+            raise serializers.ValidationError(
+                {"non_field_errors": [f"{count} runs; at most {MAX_RUNS_PER_STUDY} per study"]}
+            )
+        for strategy in attrs["strategies"]:
+            for test in attrs["tests"]:
+                problem = strategy_error(strategy, test)
+                if problem:
+                    raise serializers.ValidationError({"strategies": [problem]})
+        return attrs
+
+
+class StudySerializer(serializers.ModelSerializer):
+    id = serializers.UUIDField(source="uuid", read_only=True)
+    regen = serializers.JSONField(source="regen_options", read_only=True)
+    runs_by_status = serializers.SerializerMethodField()
+    wall_time_s = serializers.FloatField(read_only=True, allow_null=True)
+    links = serializers.SerializerMethodField()
+
+    class Meta:
+        model = Study
+        fields = [
+            "id",
+            "name",
+            "description",
+            "architectures",
+            "tests",
+            "strategies",
+            "regen",
+            "status",
+            "progress",
+            "runs_by_status",
+            "simcore_version",
+            "created_at",
+            "started_at",
+            "finished_at",
+            "wall_time_s",
+            "links",
+        ]
+        read_only_fields = fields
+
+    @extend_schema_field(
+        {"type": "object", "additionalProperties": {"type": "integer"}, "example": {"queued": 2}}
+    )
+    def get_runs_by_status(self, obj) -> dict:
+        counts = {status: 0 for status in RunStatus.values}
+        for status in obj.runs.values_list("status", flat=True):
+            counts[status] += 1
+        return counts
+
+    @extend_schema_field(LINKS_SCHEMA)
+    def get_links(self, obj) -> dict:
+        results = api_path("study-results", obj.uuid)
+        return {
+            "self": api_path("study-detail", obj.uuid),
+            "runs": f"{api_path('run-list')}?study={obj.uuid}",
+            "results": results,
+            "results_csv": f"{results}?format=csv",
+        }
+
+
+class StudyDetailSerializer(StudySerializer):
+    runs = serializers.SerializerMethodField()
+
+    class Meta(StudySerializer.Meta):
+        fields = [*StudySerializer.Meta.fields, "runs"]
+        read_only_fields = fields
+
+    @extend_schema_field(RunSummarySerializer(many=True))
+    def get_runs(self, obj) -> list:
+        runs = obj.runs.select_related("architecture").order_by(
+            "architecture__name", "test", "strategy", "regen"
+        )
+        return RunSummarySerializer(runs, many=True).data
+
+
+# ---------------------------------------------------------------------------------------------
+# Risk and trade-off
+
+
+class RiskMatrixSerializer(ModelCleanSerializer):
+    class Meta:
+        model = RiskMatrix
+        fields = "__all__"
+
+
+class RiskCaseSerializer(ModelCleanSerializer):
+    class Meta:
+        model = RiskCase
+        fields = "__all__"
+
+
+class RiskRatingSerializer(ModelCleanSerializer):
+    rpn = serializers.IntegerField(read_only=True)
+
+    class Meta:
+        model = RiskRating
+        fields = "__all__"
+
+
+class TradeOffMatrixSerializer(ModelCleanSerializer):
+    class Meta:
+        model = TradeOffMatrix
+        fields = "__all__"
+
+
+class TradeOffCriterionSerializer(ModelCleanSerializer):
+    class Meta:
+        model = TradeOffCriterion
+        fields = "__all__"
+
+
+class TradeOffScoreSerializer(ModelCleanSerializer):
+    class Meta:
+        model = TradeOffScore
+        fields = "__all__"
+
+
+class RankedSerializer(serializers.Serializer):
+    architecture = serializers.IntegerField()
+    architecture_name = serializers.CharField()
+    total = serializers.FloatField()
+    rank = serializers.IntegerField()
+
+
+class RiskSummarySerializer(serializers.Serializer):
+    matrix = serializers.IntegerField()
+    rpn = serializers.ListField(
+        child=serializers.DictField(),
+        help_text="one item per rating: risk_case, architecture, severity, occurrence, "
+        "detection, rpn",
+    )
+    totals = serializers.DictField(child=serializers.IntegerField(), help_text="by architecture id")
+    ranking = RankedSerializer(many=True)
+    preferred = serializers.IntegerField(allow_null=True)
+    missing = serializers.ListField(child=serializers.DictField())
+
+
+class TradeOffSummarySerializer(serializers.Serializer):
+    matrix = serializers.IntegerField()
+    raw = serializers.DictField(child=serializers.DictField(), help_text="criterion -> scores")
+    normalised = serializers.DictField(child=serializers.DictField(), allow_null=True)
+    totals = serializers.DictField(child=serializers.FloatField(), allow_null=True)
+    ranking = RankedSerializer(many=True)
+    best = serializers.IntegerField(allow_null=True)
+    missing = serializers.ListField(child=serializers.DictField())
