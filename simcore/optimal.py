@@ -15,10 +15,14 @@ where a unit's power equals its previous value: its minimum is among the interva
 points and each smooth piece's stationary point, all found in closed form. Tabulated loss maps
 fall back to bounded scalar minimisation on each smooth piece.
 
-lambda (``controller.po_lambda``) is in W of penalty per W of power change of one unit between
-consecutive steps. The default 0.05 makes a 1 kW step in one unit's power cost as much as 50 W of
-extra loss for that step: enough to stop the split chattering between two near-equal optima
-(the loss surface is flat near the optimum) while staying within about 0.5 % of UO's energy.
+lambda (``controller.po_lambda``) is in W of penalty per W of change of one unit's electrical
+power between consecutive steps: at the default 0.05 a 1 kW step in one unit's power costs as
+much as 50 W of extra loss in that step. The default is small against the loss scale on purpose:
+where both units' powers move in the same direction, |dP_f| + |dP_r| = |dP_f + dP_r| is fixed by
+the trace whatever the split, so the penalty only acts where the least-loss split would move the
+units' powers in opposite directions (a hand-over from one unit to the other), and damps that
+without a measurable energy cost. With the coefficient model UO's split moves both units together
+almost everywhere, so on architecture 1 PO's UDDS and HWFET energy equals UO's to about 1e-9.
 
 GO minimises the same penalised cost summed over a whole energy cycle, each step weighted by its
 duration, ``J = sum_k dt_k (P_f,k + P_r,k + lambda (|dP_f,k| + |dP_r,k|))``, for the trajectory

@@ -5,14 +5,16 @@ Each step holds torques and forces constant and evaluates every power at the ste
 ``v_step = (v_k + v_k+1) / 2``, so that the work of the forces equals the change in kinetic
 energy exactly and the energy balance closes. When the driver's demand is feasible the step is
 explicit; when a limit binds, the step is solved by fixed-point iteration on its acceleration
-(the limits depend on it through load transfer and speed).
+(the limits depend on it through load transfer and speed). A run that follows its trace exactly
+with no limit binding is computed over whole arrays instead (:mod:`simcore.fastpath`).
 
 The controller chain (PHYSICS.md section 4):
 
 1. pedal map: request = pedal^n x ideal total envelope (sum of the axle envelopes);
 2. limits on the total: thermal derate K_th per unit, chassis (adhesion per axle), BMS power;
 3. distribution by the strategy; 4. per-axle limits with re-allocation to the other axle;
-5. regen: available regen = K_SoC K_v x regen envelope; friction brakes take the balance;
+5. regen: available regen = K_SoC K_v x regen envelope; friction brakes take the balance, placed
+   on the axles by the strategy's ``friction_split`` (by default the spec's brake distribution);
 6. the driver: feed-forward of the reference acceleration (preview of the next sample) plus PI on
    the speed error.
 """
