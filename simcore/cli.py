@@ -1,5 +1,6 @@
 """The command line: ``python -m simcore run SPEC.json --test TEST [...] --json`` and
-``python -m simcore bench [--repeats N] [--quick]`` (see :mod:`simcore.bench`).
+``python -m simcore bench [--repeats N] [--quick]`` (see :mod:`simcore.bench`) and
+``python -m simcore scenario FILE [--json]`` (see :mod:`simcore.scenario`; exit 1 if it fails).
 
 Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
 """
@@ -37,6 +38,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="time the core: strategies, UO table, reference study")
     bench.add_argument("--repeats", type=int, default=7, help="runs per median (default 7)")
     bench.add_argument("--quick", action="store_true", help="one repeat, one vehicle in the study")
+    scenario = sub.add_parser("scenario", help="run a PSC scenario file (psc-scenario/1)")
+    scenario.add_argument("file", help="scenario JSON file")
+    scenario.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     return parser
 
 
@@ -82,6 +86,21 @@ def _print_table(out: dict, indent: str = "") -> None:
             print(f"{indent}{key:24s} {value}")
 
 
+def _scenario(args) -> int:
+    from .scenario import run_scenario
+
+    out = run_scenario(args.file).to_dict()
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{out['scenario']}: {'passed' if out['passed'] else 'FAILED'}")
+        for e in out["expectations"]:
+            seen = "-" if e["observed_s"] is None else f"{e['observed_s']:.3f} s"
+            verdict = "ok  " if e["passed"] else "FAIL"
+            print(f"  {verdict} [{e['index']}] {e['signal']} {e['check']} {e['value']!r}: {seen}")
+    return 0 if out["passed"] else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
@@ -92,6 +111,8 @@ def main(argv: list[str] | None = None) -> int:
                 raise SimcoreInputError("--repeats: must be at least 1")
             print_bench(run_bench(args.repeats, args.quick))
             return 0
+        if args.command == "scenario":
+            return _scenario(args)
         out = _finite(_run(args))
     except SimcoreInputError as exc:
         print(f"simcore: error: {exc}", file=sys.stderr)
