@@ -28,7 +28,7 @@ def exception_handler(exc, context):
     if isinstance(exc, DjangoValidationError):
         exc = exceptions.ValidationError(validation_error_body(exc))
     if isinstance(exc, ProtectedError):
-        blocking = sorted({obj._meta.verbose_name_plural for obj in exc.protected_objects})
+        blocking = sorted({str(obj._meta.verbose_name_plural) for obj in exc.protected_objects})
         return Response(
             {"detail": f"in use by {', '.join(blocking)}; delete those first"},
             status=status.HTTP_409_CONFLICT,

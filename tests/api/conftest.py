@@ -1,0 +1,77 @@
+"""Shared fixtures of the API tests: users with tokens, clients, an architecture, runners."""
+
+from __future__ import annotations
+
+import pytest
+from django.contrib.auth import get_user_model
+from rest_framework.test import APIClient
+
+from evstudy.api.models import Token
+from tests.jobs.conftest import vehicle_document
+from tradestudy import jobs
+from tradestudy.runner import InProcessRunner
+from tradestudy.services import architecture_from_spec
+
+
+def client_for(user) -> APIClient:
+    client = APIClient()
+    if user is not None:
+        _, key = Token.objects.issue(user)
+        client.credentials(HTTP_AUTHORIZATION=f"Token {key}")
+    return client
+
+
+@pytest.fixture
+def owner(db):
+    return get_user_model().objects.create_user("owner")
+
+
+@pytest.fixture
+def member(db):
+    return get_user_model().objects.create_user("member")
+
+
+@pytest.fixture
+def api(owner) -> APIClient:
+    """A client authenticated as ``owner``."""
+    return client_for(owner)
+
+
+@pytest.fixture
+def member_api(member) -> APIClient:
+    return client_for(member)
+
+
+@pytest.fixture
+def outsider_api() -> APIClient:
+    """No credentials at all."""
+    return APIClient()
+
+
+@pytest.fixture
+def architecture(db):
+    document = vehicle_document()
+    document["controller"] = {"strategy": "FR", "regen": True}
+    return architecture_from_spec(document)
+
+
+@pytest.fixture
+def no_dispatch(monkeypatch):
+    """Jobs are created but not run; returns the ids that would have been dispatched."""
+    sent: list = []
+    monkeypatch.setattr(jobs, "dispatch", lambda ids: sent.extend(ids))
+    # The test's transaction is rolled back, never committed: hand over at once instead.
+    monkeypatch.setattr(
+        jobs.transaction, "on_commit", lambda func, using=None, robust=False: func()
+    )
+    return sent
+
+
+@pytest.fixture
+def runner(monkeypatch, settings, transactional_db):
+    """The in-process runner, whatever REDIS_URL says; waits for it at the end."""
+    settings.REDIS_URL = None
+    fresh = InProcessRunner()
+    monkeypatch.setattr("tradestudy.runner.runner", fresh)
+    yield fresh
+    assert fresh.join(timeout_s=60)
