@@ -251,7 +251,7 @@ class PenalisedOptimal(Strategy):
         self.prev_front_w = power_front_w
         self.prev_rear_w = power_rear_w
 
-    def _regen_step(self, total, lo_f, lo, hi, demand_n):
+    def _regen_step(self, total, lo_f, lo_r, lo, hi, demand_n):
         """The regen split of one step in the sequential loop (PO: the penalised solve)."""
         return solve_split(
             total, lo, hi, self.front_model, self.rear_model, self._wf, self._wr,
@@ -273,7 +273,7 @@ class PenalisedOptimal(Strategy):
                 lo, hi = split_interval(tot, a, b, c, d)
                 if tot < 0.0:
                     self._wf, self._wr = wf, wr
-                    f = self._regen_step(tot, a, lo, hi, dem[k])
+                    f = self._regen_step(tot, a, c, lo, hi, dem[k])
                     f, rr = f if isinstance(f, tuple) else (f, tot - f)
                 else:
                     f = solve_split(
@@ -309,21 +309,24 @@ def ideal_rear_braking_force_n(vehicle, front_n: float) -> float:
 
 
 class PenalisedOptimalIdealRegen(PenalisedOptimal):
-    """POIR: PO when motoring; braking on the ideal braking-force distribution. Regen comes from
-    the front unit only, up to the ideal front force; the rear is braked by friction, never above
-    the ideal curve for the front force in use; friction adds the balance on each axle."""
+    """POIR: PO when motoring; regen on the ideal braking-force distribution. The front unit
+    regenerates up to the ideal front force for the demand (so the front unit limits the regen);
+    the rear unit regenerates the force the ideal curve gives for the front force in use, within
+    its own limit; friction adds the balance on each axle, the rear never above the curve."""
 
     name = "POIR"
 
-    def split_regen(self, total, lim, ctx):
-        target = (
-            -ideal_front_braking_force_n(self.vehicle, ctx.brake_demand_n) * self.vehicle.radius_m
-        )
-        return min(max(target, total, lim.lo_front), 0.0), 0.0
+    def _ideal_regen(self, total, lo_f, lo_r, demand_n):
+        r = self.vehicle.radius_m
+        front = min(max(-ideal_front_braking_force_n(self.vehicle, demand_n) * r, total, lo_f), 0.0)
+        rear = -ideal_rear_braking_force_n(self.vehicle, -front / r) * r
+        return front, min(max(rear, lo_r, total - front), 0.0)
 
-    def _regen_step(self, total, lo_f, lo, hi, demand_n):
-        target = -ideal_front_braking_force_n(self.vehicle, demand_n) * self.vehicle.radius_m
-        return min(max(target, total, lo_f), 0.0), 0.0
+    def split_regen(self, total, lim, ctx):
+        return self._ideal_regen(total, lim.lo_front, lim.lo_rear, ctx.brake_demand_n)
+
+    def _regen_step(self, total, lo_f, lo_r, lo, hi, demand_n):
+        return self._ideal_regen(total, lo_f, lo_r, demand_n)
 
     def friction_split_cycle(
         self, friction_n, regen_front_n, regen_rear_n, room_front_n, room_rear_n, vehicle
@@ -366,7 +369,7 @@ class PenalisedOptimalTorqueAssist(PenalisedOptimal):
 
     split_regen = TorqueAssist.split_regen
 
-    def _regen_step(self, total, lo_f, lo, hi, demand_n):
+    def _regen_step(self, total, lo_f, lo_r, lo, hi, demand_n):
         return max(total, lo_f)
 
 

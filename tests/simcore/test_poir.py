@@ -1,5 +1,6 @@
-"""POIR brakes on the ideal braking-force distribution: regen from the front unit only and the
-rear braking force never above the ideal curve for the front force in use."""
+"""POIR brakes on the ideal braking-force distribution: the front unit limits the regen, the rear
+regenerates on the curve, and the rear braking force is never above the ideal curve for the
+front force in use."""
 
 import numpy as np
 import pytest
@@ -44,8 +45,8 @@ def test_rear_never_above_the_ideal_curve(case):
     assert np.any(braking_steps)
     allowed = np.array([ideal_rear_braking_force_n(res.vehicle, f) for f in front])
     assert np.all(rear[braking_steps] <= allowed[braking_steps] + 1e-6)
-    # regen from the front unit only: the rear unit gives no braking torque beyond its drag
-    assert np.all(u_r[braking_steps] >= -1e-9)
+    # the rear unit regenerates too, on the curve (within the total rear force checked above)
+    assert np.any(u_r[braking_steps] < -1.0)
 
 
 def test_poir_regen_recovers_energy():
