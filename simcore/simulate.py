@@ -27,7 +27,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .cycles import Cycle
+from .errors import SimcoreInputError
 from .fastpath import simulate_fast
+from .psc import gate_torque
 from .strategies import AxleLimits, StepContext, Strategy, reallocate
 from .vehicle import Vehicle
 
@@ -197,17 +199,27 @@ def simulate(
     regen: bool = True,
     stop=None,
     fast_path: bool = True,
+    power_mode: str = "PROPULSION_ACTIVE",
+    range_: str = "D",
 ) -> SimResult:
     """Run ``vehicle`` over ``cycle`` with ``strategy``.
 
     ``stop(k, speed_mps, distance_m)`` may end the run early: it is called after each step with
     the sample index reached, and the run ends when it returns True.
 
+    ``power_mode`` and ``range_`` are the PSC states the run is held in: every axle torque the
+    distribution commands passes :func:`simcore.psc.gate_torque`, so outside propulsion active
+    in D the drive units give no torque and only the friction brakes act. R is refused: the
+    longitudinal model drives forwards only.
+
     With ``fast_path`` (and no ``stop``) the run is first tried over whole arrays
     (:mod:`simcore.fastpath`), which applies when the trace is followed exactly with no limit
     binding; otherwise, or when that fails, the step loop below runs from the start.
     """
-    if fast_path and stop is None:
+    if range_ == "R":
+        raise SimcoreInputError("range R is not simulated: the longitudinal model drives forwards")
+    gated = not (power_mode == "PROPULSION_ACTIVE" and range_ == "D")
+    if fast_path and stop is None and not gated:
         strategy.start(vehicle, cycle.time_s.size - 1)
         res = simulate_fast(vehicle, cycle, strategy, regen)
         if res is not None:
@@ -319,7 +331,8 @@ def simulate(
                 total = min(request, lim.hi_front + lim.hi_rear)
 
                 def distribute(u_total, lim=lim, ctx=ctx):
-                    return reallocate(*strategy.split_drive(u_total, lim, ctx), lim, sf)
+                    split = reallocate(*strategy.split_drive(u_total, lim, ctx), lim, sf)
+                    return gate_torque(split, power_mode, range_) if gated else split
 
                 u_f, u_r = distribute(total)
                 ef, er = apply(u_f, u_r)
@@ -363,7 +376,8 @@ def simulate(
                     total = -min(demand, -(lim.lo_front + lim.lo_rear))
 
                     def distribute(u_total, lim=lim, ctx=ctx):
-                        return reallocate(*strategy.split_regen(u_total, lim, ctx), lim, sf)
+                        split = reallocate(*strategy.split_regen(u_total, lim, ctx), lim, sf)
+                        return gate_torque(split, power_mode, range_) if gated else split
 
                     u_f, u_r = distribute(total)
                     ef, er = apply(u_f, u_r)
