@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 import pytest
+from django.conf import settings
 
 from tradestudy.services import architecture_from_spec
 
@@ -22,3 +23,35 @@ def architecture(db):
     document = vehicle_document()
     document["controller"] = {"strategy": "FR", "regen": True}
     return architecture_from_spec(document)
+
+
+@pytest.fixture
+def celery_broker(transactional_db):
+    """Dispatch through the test Redis database (skips without REDIS_URL or PostgreSQL)."""
+    from evstudy import celery_app
+    from tests.jobs.celery_workers import test_database_url, test_redis_url, use_test_broker
+
+    url = test_redis_url()
+    test_database_url()
+    saved = settings.REDIS_URL, celery_app.conf.broker_url, celery_app.conf.result_backend
+    use_test_broker(url)
+    yield url
+    settings.REDIS_URL, celery_app.conf.broker_url, celery_app.conf.result_backend = saved
+    celery_app._pool = None
+
+
+@pytest.fixture
+def start_worker(celery_broker, tmp_path):
+    """Start a real worker: ``start_worker("w1", concurrency=1, SETTING="value")``."""
+    from tests.jobs.celery_workers import Worker
+
+    started = []
+
+    def start(name, concurrency=2, **env):
+        worker = Worker(name, tmp_path, concurrency=concurrency, **env).start()
+        started.append(worker)
+        return worker
+
+    yield start
+    for worker in started:
+        worker.stop()
