@@ -91,7 +91,8 @@ def queue_run(
         simcore_version=simcore_version(),
         created_by=user if getattr(user, "is_authenticated", False) else None,
     )
-    run.full_clean()
+    # The related rows are in hand; validating them again would only re-read them.
+    run.full_clean(exclude=["architecture", "study", "created_by"])
     run.save()
     return run
 

@@ -184,8 +184,14 @@ def run_links(run: Run) -> dict[str, str]:
 LINKS_SCHEMA = {"type": "object", "additionalProperties": {"type": "string"}}
 
 
+# The run freezes the architecture's spec: fetch its library rows with it.
+ARCHITECTURES_WITH_PARTS = Architecture.objects.select_related(
+    "body", "battery", "front_drive_unit", "rear_drive_unit"
+)
+
+
 class RunCreateSerializer(serializers.Serializer):
-    architecture = serializers.PrimaryKeyRelatedField(queryset=Architecture.objects.all())
+    architecture = serializers.PrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
     test = serializers.ChoiceField(choices=SimTest.choices)
     strategy = StrategyField(required=False, allow_blank=True, default="")
     regen = serializers.BooleanField(required=False, allow_null=True, default=None)
@@ -271,7 +277,7 @@ class StudyCreateSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200, required=False)
     description = serializers.CharField(required=False, allow_blank=True, default="")
     architectures = serializers.PrimaryKeyRelatedField(
-        queryset=Architecture.objects.all(), many=True, allow_empty=False
+        queryset=ARCHITECTURES_WITH_PARTS, many=True, allow_empty=False
     )
     tests = serializers.ListField(
         child=serializers.ChoiceField(choices=SimTest.choices), allow_empty=False

@@ -231,7 +231,6 @@ class RunViewSet(
         return s.RunCreateSerializer if self.action == "create" else s.RunSerializer
 
     def _accepted(self, run: Run) -> Response:
-        run = Run.objects.select_related("architecture", "study").get(pk=run.pk)
         location = s.api_path("run-detail", run.pk)
         return Response(
             s.RunSerializer(run).data,
