@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -48,13 +49,69 @@ class Cycle:
         return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)))
 
 
-def parse_cycle_csv(text: str, name: str = "cycle", source: str = "") -> Cycle:
-    """Parse and validate cycle CSV text."""
+def read_csv_header(text: str, source: str = "", error: type[CycleError] = CycleError):
+    """Open time-series CSV text: its stripped header and a reader positioned on line 2.
+
+    Shared by drive cycles and logged drives (:mod:`simcore.logdata`), so that both name the
+    line at fault the same way; ``error`` is the exception class raised.
+    """
     reader = csv.reader(io.StringIO(text))
     try:
         header = [h.strip() for h in next(reader)]
     except StopIteration:
-        raise CycleError("empty file", 0, source) from None
+        raise error("empty file", 0, source) from None
+    return header, reader
+
+
+def read_csv_rows(
+    reader,
+    header: list[str],
+    columns: list[str],
+    source: str = "",
+    check_row: Callable[[dict[str, float], int], None] | None = None,
+    error: type[CycleError] = CycleError,
+) -> dict[str, np.ndarray]:
+    """Read the data lines of a time-series CSV into one float array per column.
+
+    ``columns`` are the header columns to read, in the order their values are checked (so the
+    first bad value named is the first in that order). Every line must be complete, every value
+    a finite number, and ``time_s`` strictly increasing; ``check_row(values, line_no)`` then
+    applies the caller's own range checks and raises ``error`` naming the line.
+    """
+    index = {col: header.index(col) for col in columns}
+    out: dict[str, list[float]] = {col: [] for col in columns}
+    times = out.get("time_s")
+    for line_no, row in enumerate(reader, start=2):
+        if not row or all(not c.strip() for c in row):
+            raise error("empty line (gaps are not allowed)", line_no, source)
+        if len(row) != len(header):
+            raise error(f"expected {len(header)} values, got {len(row)}", line_no, source)
+        values = {}
+        for col in columns:
+            text = row[index[col]]
+            try:
+                val = float(text)
+            except ValueError:
+                raise error(f"{col} is not a number ({text!r})", line_no, source) from None
+            if not math.isfinite(val):
+                raise error(f"{col} is not finite ({text!r})", line_no, source)
+            values[col] = val
+        if times is not None and times and values["time_s"] <= times[-1]:
+            raise error(
+                f"time_s must increase strictly ({values['time_s']:g} after {times[-1]:g})",
+                line_no,
+                source,
+            )
+        if check_row is not None:
+            check_row(values, line_no)
+        for col in columns:
+            out[col].append(values[col])
+    return {col: np.asarray(vals, float) for col, vals in out.items()}
+
+
+def parse_cycle_csv(text: str, name: str = "cycle", source: str = "") -> Cycle:
+    """Parse and validate cycle CSV text."""
+    header, reader = read_csv_header(text, source)
     if "time_s" not in header:
         raise CycleError("header must have a time_s column", 1, source)
     speed_cols = [c for c in header if c in SPEED_COLUMNS]
@@ -65,42 +122,24 @@ def parse_cycle_csv(text: str, name: str = "cycle", source: str = "") -> Cycle:
     unknown = [c for c in header if c not in ("time_s", "grade", *SPEED_COLUMNS)]
     if unknown:
         raise CycleError(f"unknown column {unknown[0]!r}", 1, source)
-    i_t, i_v = header.index("time_s"), header.index(speed_cols[0])
-    i_g = header.index("grade") if "grade" in header else None
-    scale = SPEED_COLUMNS[speed_cols[0]]
-    times, speeds, grades = [], [], []
-    for line_no, row in enumerate(reader, start=2):
-        if not row or all(not c.strip() for c in row):
-            raise CycleError("empty line (gaps are not allowed)", line_no, source)
-        if len(row) != len(header):
-            raise CycleError(f"expected {len(header)} values, got {len(row)}", line_no, source)
-        values = []
-        for col, idx in (("time_s", i_t), (speed_cols[0], i_v), ("grade", i_g)):
-            if idx is None:
-                values.append(0.0)
-                continue
-            try:
-                val = float(row[idx])
-            except ValueError:
-                raise CycleError(f"{col} is not a number ({row[idx]!r})", line_no, source) from None
-            if not math.isfinite(val):
-                raise CycleError(f"{col} is not finite ({row[idx]!r})", line_no, source)
-            values.append(val)
-        t, v, g = values
-        if times and t <= times[-1]:
+    speed_col = speed_cols[0]
+    columns = ["time_s", speed_col, *(["grade"] if "grade" in header else [])]
+
+    def check(values: dict[str, float], line_no: int) -> None:
+        if values[speed_col] < 0:
             raise CycleError(
-                f"time_s must increase strictly ({t:g} after {times[-1]:g})", line_no, source
+                f"{speed_col} must be >= 0 (got {values[speed_col]:g})", line_no, source
             )
-        if v < 0:
-            raise CycleError(f"{speed_cols[0]} must be >= 0 (got {v:g})", line_no, source)
+        g = values.get("grade", 0.0)
         if not -1.0 < g < 1.0:
             raise CycleError(f"grade must lie within (-1, 1) (got {g:g})", line_no, source)
-        times.append(t)
-        speeds.append(v * scale)
-        grades.append(g)
-    if len(times) < 2:
+
+    data = read_csv_rows(reader, header, columns, source, check)
+    times = data["time_s"]
+    if times.size < 2:
         raise CycleError("a cycle needs at least two samples", 0, source)
-    return Cycle(name, np.asarray(times), np.asarray(speeds), np.asarray(grades))
+    grade = data["grade"] if "grade" in data else np.zeros(times.size)
+    return Cycle(name, times, data[speed_col] * SPEED_COLUMNS[speed_col], grade)
 
 
 def load_cycle_csv(path: str | Path, name: str | None = None) -> Cycle:
