@@ -112,11 +112,11 @@ def test_pareto_front_handles_ties_and_nans():
         {"a": 3.0, "b": 4.0},  # a tie: both stay
         {"a": float("nan"), "b": 1.0},  # not comparable: never on the front
         {"b": 0.0},  # missing objective
-        {"a": 0.5, "b": 6.0},  # dominated
+        {"a": 0.5, "b": 4.5},  # dominated by the first
     ]
     objectives = [("a", "max"), ("b", "max")]
     assert pareto_front(points, objectives) == [0, 2, 3]
-    assert pareto_front(points, [("a", "min"), ("b", "min")]) == [0, 1, 6]
+    assert pareto_front(points, [("a", "min"), ("b", "min")]) == [1, 6]
     nested = [{"range": {"range_adjusted_mi": 300.0}, "ivm60": {"ivm60_s": 6.0}}]
     assert pareto_front(nested) == [0]
     with pytest.raises(SimcoreInputError, match="objectives"):
