@@ -1,6 +1,9 @@
 """The command line: ``python -m simcore run SPEC.json --test TEST [...] --json`` and
 ``python -m simcore bench [--repeats N] [--quick]`` (see :mod:`simcore.bench`) and
-``python -m simcore scenario FILE [--json]`` (see :mod:`simcore.scenario`; exit 1 if it fails).
+``python -m simcore scenario FILE [--json]`` (see :mod:`simcore.scenario`; exit 1 if it fails),
+``python -m simcore validate SPEC.json LOG.csv [--json]`` (see :mod:`simcore.validation`) and
+``python -m simcore import-fastsim FILE.yaml`` (prints vehicle-spec/1 JSON; see
+:mod:`simcore.fastsim_import`).
 
 Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
 """
@@ -41,6 +44,16 @@ def build_parser() -> argparse.ArgumentParser:
     scenario = sub.add_parser("scenario", help="run a PSC scenario file (psc-scenario/1)")
     scenario.add_argument("file", help="scenario JSON file")
     scenario.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    val = sub.add_parser("validate", help="compare a vehicle spec with a logged drive (NCCP, r)")
+    val.add_argument("spec", help="vehicle-spec/1 JSON file")
+    val.add_argument("log", help="logged-drive CSV (time_s, speed, logged signals)")
+    val.add_argument("--strategy", help=f"override the spec's strategy ({', '.join(STRATEGIES)})")
+    val.add_argument("--no-regen", action="store_true", help="positive torque only")
+    val.add_argument("--resample-s", type=float, help="run on a uniform step of this many s")
+    val.add_argument("--overlays", action="store_true", help="include the time series")
+    val.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    imp = sub.add_parser("import-fastsim", help="print a FASTSim 3 vehicle as vehicle-spec/1")
+    imp.add_argument("file", help="FASTSim 3 vehicle YAML file")
     return parser
 
 
@@ -101,6 +114,25 @@ def _scenario(args) -> int:
     return 0 if out["passed"] else 1
 
 
+def _validate(args) -> int:
+    from .logdata import load_log_csv
+    from .validation import validate
+
+    if args.strategy is not None and args.strategy.upper() not in STRATEGIES:
+        raise SimcoreInputError(
+            f"--strategy: unknown strategy {args.strategy!r} (one of {', '.join(STRATEGIES)})"
+        )
+    spec = load_spec(args.spec)
+    log = load_log_csv(args.log)
+    regen = False if args.no_regen else None
+    out = validate(spec, log, args.strategy, regen, args.resample_s).to_dict(args.overlays)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        _print_table({k: v for k, v in out.items() if k != "overlays"})
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
@@ -113,6 +145,13 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.command == "scenario":
             return _scenario(args)
+        if args.command == "import-fastsim":
+            from .fastsim_import import load_fastsim_yaml
+
+            print(json.dumps(load_fastsim_yaml(args.file), indent=2))
+            return 0
+        if args.command == "validate":
+            return _validate(args)
         out = _finite(_run(args))
     except SimcoreInputError as exc:
         print(f"simcore: error: {exc}", file=sys.stderr)

@@ -185,3 +185,19 @@ def test_with_fastsims_curve_mirrored_for_regen_the_two_agree(bolt, bolt_data):
             fastsim = _fastsim_kwh_per_mi(fsim, veh, cycle)
             simcore = run_test(parse_spec(bolt), cycle)["energy_kwh_per_100mi"] / 100.0
             assert simcore == pytest.approx(fastsim, rel=0.005), cycle
+
+
+def test_the_command_line_prints_the_imported_document(tmp_path, capsys):
+    pytest.importorskip("yaml")
+    import json
+
+    from simcore.cli import main
+
+    assert main(["import-fastsim", str(BOLT_YAML)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert parse_spec(doc).name == "2020 Chevrolet Bolt EV"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: only a name\n")
+    assert main(["import-fastsim", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pt_type is missing" in err

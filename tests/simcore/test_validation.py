@@ -94,3 +94,21 @@ def test_it_refuses_what_it_cannot_compare(lyriq, udds_log):
     log = LoggedDrive("front", udds_log.time_s, udds_log.speed_mps, udds_log.grade, front)
     with pytest.raises(SimcoreInputError, match="no front drive unit"):
         validate(lyriq, log)
+
+
+def test_the_command_line_validates_a_log_file(lyriq, udds_log, tmp_path, capsys):
+    from simcore.cli import main
+    from simcore.logdata import log_to_csv
+
+    log = tmp_path / "drive.csv"
+    log.write_text(log_to_csv(udds_log))
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps(lyriq.document))
+    assert main(["validate", str(spec), str(log), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["figures"]["nccp_min"] == pytest.approx(1.0)
+    assert "overlays" not in out
+    log.write_text("time_s,speed_mps,colour\n0,0,1\n")
+    assert main(["validate", str(spec), str(log), "--json"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "line 1: unknown column 'colour'" in err
