@@ -78,6 +78,16 @@ def env_list(name: str, default: list[str]) -> list[str]:
     return items
 
 
+def env_choice(name: str, default: str, choices: tuple[str, ...]) -> str:
+    """One of ``choices`` (compared in upper case, as log levels are written)."""
+    value = env_str(name)
+    if value is None:
+        return default
+    if value.strip().upper() not in choices:
+        raise ImproperlyConfigured(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+    return value.strip().upper()
+
+
 def env_database(name: str, default: str) -> dict[str, Any]:
     """A DATABASES entry from a URL dj-database-url understands (postgres://, sqlite:///...)."""
     url = env_str(name, default)

@@ -11,6 +11,7 @@ from django.core.exceptions import ImproperlyConfigured
 
 from evstudy.env import (
     env_bool,
+    env_choice,
     env_database,
     env_float,
     env_int,
@@ -26,6 +27,26 @@ SECRET_KEY = env_secret_key(
     "SECRET_KEY", debug=DEBUG, dev_default="dev-only-insecure-key-set-SECRET_KEY-in-production"
 )
 ALLOWED_HOSTS = env_list("ALLOWED_HOSTS", ["localhost", "127.0.0.1", "[::1]"])
+# Origins allowed to POST forms over HTTPS from another host name, e.g. https://evstudy.example.
+CSRF_TRUSTED_ORIGINS = env_list("CSRF_TRUSTED_ORIGINS", [])
+
+# HTTPS and security headers: on by default when DEBUG is off. Behind a proxy that terminates
+# TLS, set SECURE_PROXY_SSL_HEADER=true so X-Forwarded-Proto: https counts as secure (only when
+# the proxy overwrites that header). /healthz answers before the redirect (evstudy.health).
+SECURE_SSL_REDIRECT = env_bool("SECURE_SSL_REDIRECT", not DEBUG)
+SECURE_PROXY_SSL_HEADER = (
+    ("HTTP_X_FORWARDED_PROTO", "https") if env_bool("SECURE_PROXY_SSL_HEADER", False) else None
+)
+SESSION_COOKIE_SECURE = env_bool("SESSION_COOKIE_SECURE", not DEBUG)
+CSRF_COOKIE_SECURE = env_bool("CSRF_COOKIE_SECURE", not DEBUG)
+# Browsers remember HSTS for this long; a first deployment may start with a few minutes.
+SECURE_HSTS_SECONDS = env_int("SECURE_HSTS_SECONDS", 0 if DEBUG else 31_536_000, minimum=0)
+SECURE_HSTS_INCLUDE_SUBDOMAINS = env_bool("SECURE_HSTS_INCLUDE_SUBDOMAINS", not DEBUG)
+# The header's preload flag only allows a submission to the browsers' preload list.
+SECURE_HSTS_PRELOAD = env_bool("SECURE_HSTS_PRELOAD", not DEBUG)
+SECURE_CONTENT_TYPE_NOSNIFF = True
+SECURE_REFERRER_POLICY = "same-origin"
+X_FRAME_OPTIONS = "DENY"
 
 INSTALLED_APPS = [
     "django.contrib.admin",
@@ -42,6 +63,9 @@ INSTALLED_APPS = [
 ]
 
 MIDDLEWARE = [
+    # First: probes are answered before the host check and the HTTPS redirect.
+    "evstudy.health.HealthCheckMiddleware",
+    "evstudy.log.RequestIdMiddleware",
     "django.middleware.security.SecurityMiddleware",
     "whitenoise.middleware.WhiteNoiseMiddleware",
     "django.contrib.sessions.middleware.SessionMiddleware",
@@ -92,6 +116,43 @@ STATIC_ROOT = BASE_DIR / "staticfiles"
 # STATIC_ROOT (filled by collectstatic in the image build).
 WHITENOISE_USE_FINDERS = DEBUG
 WHITENOISE_AUTOREFRESH = DEBUG
+# Production: hashed, compressed files with far-future caching (collectstatic writes the
+# manifest); with DEBUG the plain storage, so no collectstatic is needed.
+STORAGES = {
+    "default": {"BACKEND": "django.core.files.storage.FileSystemStorage"},
+    "staticfiles": {
+        "BACKEND": "django.contrib.staticfiles.storage.StaticFilesStorage"
+        if DEBUG
+        else "whitenoise.storage.CompressedManifestStaticFilesStorage"
+    },
+}
+
+# Logging: JSON lines on stdout when DEBUG is off (LOG_JSON switches it), each record with the
+# request id (evstudy.log); one line per request at INFO.
+LOG_JSON = env_bool("LOG_JSON", not DEBUG)
+LOG_LEVEL = env_choice("LOG_LEVEL", "INFO", ("DEBUG", "INFO", "WARNING", "ERROR", "CRITICAL"))
+LOGGING = {
+    "version": 1,
+    "disable_existing_loggers": False,
+    "filters": {"request_id": {"()": "evstudy.log.RequestIdFilter"}},
+    "formatters": {
+        "json": {"()": "evstudy.log.JSONFormatter"},
+        "text": {"format": "%(asctime)s %(levelname)s %(name)s %(message)s"},
+    },
+    "handlers": {
+        "stdout": {
+            "class": "logging.StreamHandler",
+            "stream": "ext://sys.stdout",
+            "filters": ["request_id"],
+            "formatter": "json" if LOG_JSON else "text",
+        }
+    },
+    "root": {"handlers": ["stdout"], "level": LOG_LEVEL},
+    "loggers": {
+        # runserver prints each request already; the per-request line is for deployments.
+        "evstudy.request": {"level": LOG_LEVEL if LOG_JSON else "WARNING"},
+    },
+}
 
 # Jobs: with REDIS_URL, Celery workers on any machine take runs from the "simulations" queue;
 # without it, the in-process runner (tradestudy.runner, a queue and a daemon thread in the web
@@ -125,6 +186,8 @@ CELERY_TASK_REJECT_ON_WORKER_LOST = True
 CELERY_WORKER_PREFETCH_MULTIPLIER = 1
 CELERY_WORKER_CANCEL_LONG_RUNNING_TASKS_ON_CONNECTION_LOSS = True
 CELERY_BROKER_CONNECTION_RETRY_ON_STARTUP = True
+# Workers log through the LOGGING above (JSON lines in production) instead of Celery's own.
+CELERY_WORKER_HIJACK_ROOT_LOGGER = False
 CELERY_TASK_TIME_LIMIT = SIMULATION_TIME_LIMIT_S
 CELERY_TASK_SOFT_TIME_LIMIT = max(
     1, SIMULATION_TIME_LIMIT_S - max(1, SIMULATION_TIME_LIMIT_S // 20)
