@@ -88,15 +88,20 @@ class MapLoss:
         self.loss = np.asarray(loss_w, float)
 
     @classmethod
-    def from_efficiency(cls, speed_radps, torque_nm, efficiency):
-        """Efficiency map -> loss map: loss = |T w| (1 - eta) / eta at each grid point.
+    def from_efficiency(cls, speed_radps, torque_nm, efficiency, generating=False):
+        """Efficiency map -> loss map: loss = |T w| (1 - eta) / eta at each grid point, or
+        |T w| (1 - eta) for a generating map (eta = electrical out / mechanical in).
 
-        Where T w = 0 (a zero row or column) efficiency says nothing about loss, so that point
-        takes the loss of its nearest neighbour with power flowing.
+        In a motoring map, where T w = 0 (a zero row or column) efficiency says nothing about
+        loss, so that point takes the loss of its nearest neighbour with power flowing.
         """
         s = np.asarray(speed_radps, float)[:, None]
         t = np.asarray(torque_nm, float)[None, :]
         eta = np.asarray(efficiency, float)
+        if generating:
+            # a generating efficiency is a share of the mechanical power taken in: no power in,
+            # no loss, so the zero row and column stay at zero
+            return cls(speed_radps, torque_nm, np.abs(s * t) * (1.0 - eta))
         loss = np.abs(s * t) * (1.0 - eta) / eta
         if s[0, 0] == 0.0 and loss.shape[0] > 1:
             loss[0, :] = loss[1, :]
@@ -172,6 +177,8 @@ class DriveUnit:
             else (np.asarray(env["speed_rpm"]) * RPM_TO_RADPS, np.asarray(env["torque_nm"]))
         )
         self.loss = self._build_loss(entry["loss_model"])
+        regen = entry.get("regen_loss_model")
+        self.regen_loss = None if regen is None else self._build_loss(regen, generating=True)
         th = entry["thermal"]
         self.thermal = Thermal(
             th["thermal_capacity_j_per_k"],
@@ -185,7 +192,7 @@ class DriveUnit:
         self.k_motoring = self.gear_ratio * self.gamma
         self.k_generating = self.gear_ratio * (2.0 - self.gamma)
 
-    def _build_loss(self, lm: dict | None):
+    def _build_loss(self, lm: dict | None, generating: bool = False):
         if lm is None or lm["kind"] == "coefficients":
             c = lm or scaled_loss_coefficients(
                 self.peak_power_w, self.peak_torque_nm, self.max_speed_radps
@@ -193,7 +200,7 @@ class DriveUnit:
             return CoefficientLoss(c["kc"], c["ki"], c["kw"], c["c_w"])
         speed = np.asarray(lm["speed_rpm"]) * RPM_TO_RADPS
         if lm["kind"] == "efficiency_map":
-            return MapLoss.from_efficiency(speed, lm["torque_nm"], lm["efficiency"])
+            return MapLoss.from_efficiency(speed, lm["torque_nm"], lm["efficiency"], generating)
         return MapLoss(speed, lm["torque_nm"], lm["loss_w"])
 
     # -- envelopes (motor side) ---------------------------------------------------------------
@@ -242,5 +249,8 @@ class DriveUnit:
 
     def electrical_power_w(self, motor_torque_nm, motor_speed_radps):
         """Electrical power drawn (negative when generating) and the motor+inverter loss."""
+        mech = motor_torque_nm * motor_speed_radps
         loss = self.loss(motor_torque_nm, motor_speed_radps)
-        return motor_torque_nm * motor_speed_radps + loss, loss
+        if self.regen_loss is not None:
+            loss = np.where(mech < 0.0, self.regen_loss(motor_torque_nm, motor_speed_radps), loss)
+        return mech + loss, loss

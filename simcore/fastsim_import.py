@@ -10,7 +10,8 @@ approximates, is documented in ``docs/fastsim-import.md``; in short:
   the same losses as FASTSim's single machine); ``drive_axle_weight_frac`` -> the CG position;
 - the electric machine's efficiency vs output-power fraction -> a loss map over motor speed x
   torque, loss = P (1/eta(P / P_max) - 1) at P = T w (FASTSim's curve, evaluated as FASTSim
-  does for motoring; simcore applies the same loss when generating);
+  does for motoring), and a ``regen_loss_model`` of constant efficiency eta(0) for generating
+  (FASTSim 3.1 clamps the negative power fraction to the curve's first point);
 - the transmission efficiency -> ``gearbox_efficiency``, no spin loss;
 - the battery's energy capacity, power limit, SoC window and initial SoC -> ``battery``; its
   efficiency at 1 C -> an internal resistance at the default nominal voltage (FASTSim gives no
@@ -220,6 +221,18 @@ def import_fastsim_vehicle(data: dict, source: str = "") -> dict:
     unit_power_w = peak_power_w / len(axles)
     unit_torque_nm = unit_power_w / (GENERIC_BASE_SPEED_RPM * RPM_TO_RADPS)
     loss_map = _loss_map(frac, eta, unit_power_w, unit_torque_nm)
+    # FASTSim 3.1 reads the machine's curve at the signed output-power fraction, and the curve
+    # starts at zero: every generated watt gets the curve's first efficiency. Carried over as a
+    # constant generating efficiency (electrical out / mechanical in), written as the loss
+    # (1 - eta0) |T w|, which bilinear interpolation over the corners of the map holds exactly.
+    s_max, t_max = loss_map["speed_rpm"][-1], loss_map["torque_nm"][-1]
+    corner_loss_w = (1.0 - float(eta[0])) * s_max * RPM_TO_RADPS * t_max
+    regen_map = {
+        "kind": "loss_map",
+        "speed_rpm": [0.0, s_max],
+        "torque_nm": [0.0, t_max],
+        "loss_w": [[0.0, 0.0], [0.0, round(corner_loss_w, 6)]],
+    }
     units = [
         {
             "axle": axle,
@@ -232,11 +245,15 @@ def import_fastsim_vehicle(data: dict, source: str = "") -> dict:
             "gearbox_loss_coefficient": 0.0,
             "rotor_inertia_kg_m2": 0.0,
             "loss_model": loss_map,
+            "regen_loss_model": regen_map,
             "notes": {
                 "peak_power_kw": "em.pwr_out_max_watts"
                 + (", split evenly between the axles (AWD)" if len(axles) > 1 else ""),
                 "loss_model": "em.eff_interp_achieved (efficiency vs output-power fraction) as "
-                "a loss map P (1/eta - 1) over speed x torque; the same loss when generating",
+                "a loss map P (1/eta - 1) over speed x torque, motoring",
+                "regen_loss_model": "em.eff_interp_achieved at zero power fraction, constant: "
+                "FASTSim 3.1 reads its curve at the signed power fraction and clamps regen to "
+                "the first point",
                 "gearbox_efficiency": "transmission.eff_interp; FASTSim has no spin loss",
                 "peak_torque_nm": "not in FASTSim: simcore generic, P_peak / 4500 rpm",
                 "gear_ratio": "not in FASTSim: simcore generic 9.0",

@@ -58,7 +58,9 @@ class UnitModel:
     def __init__(self, unit):
         self.unit = unit
         self.present = unit is not None
-        self.quadratic = self.present and isinstance(unit.loss, CoefficientLoss)
+        self.quadratic = (
+            self.present and isinstance(unit.loss, CoefficientLoss) and unit.regen_loss is None
+        )
         if self.present:
             self.k_m, self.k_g = unit.k_motoring, unit.k_generating
         if self.quadratic:

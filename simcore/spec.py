@@ -99,6 +99,11 @@ DRIVE_UNIT = {
         doc="tabulated max motor torque vs speed, replacing min(T_cap, P/w)",
     ),
     "loss_model": obj(LOSS_MODEL, doc="generic: coefficients scaled from the reference unit"),
+    "regen_loss_model": obj(
+        LOSS_MODEL,
+        doc="loss when generating, where it differs (an efficiency map here is electrical out "
+        "/ mechanical in); absent: loss_model serves both directions",
+    ),
     "thermal": obj(THERMAL),
 }
 
@@ -304,7 +309,14 @@ def _check_object(path: str, value: Any, children: dict) -> dict:
 
 
 # Objects that are absent unless given (their presence changes the model).
-_OPTIONAL_BLOCKS = {"front_disc", "rear_disc", "torque_speed_envelope", "loss_model", "ocv_table"}
+_OPTIONAL_BLOCKS = {
+    "front_disc",
+    "rear_disc",
+    "torque_speed_envelope",
+    "loss_model",
+    "regen_loss_model",
+    "ocv_table",
+}
 
 
 def _join(path: str, key: str) -> str:
@@ -419,9 +431,9 @@ def _check_consistency(v: dict) -> None:
                 x_name="speed_rpm",
                 y_name="torque_nm",
             )
-        lm = du["loss_model"]
-        if lm is not None:
-            _check_loss_model(f"{path}.loss_model", lm)
+        for key in ("loss_model", "regen_loss_model"):
+            if du[key] is not None:
+                _check_loss_model(f"{path}.{key}", du[key])
 
     ctl = v["controller"]
     d = ctl["regen_soc_derate"]

@@ -132,3 +132,23 @@ def test_it_transfers_load_rearwards_when_accelerating():
     assert f0 + r0 == pytest.approx(veh.mass_kg * 9.80665)
     assert f0 / (f0 + r0) == pytest.approx(0.487, abs=1e-3)
     assert r1 - r0 == pytest.approx(veh.mass_kg * 3.0 * veh.cg_height_m / veh.wheelbase_m)
+
+
+def test_it_uses_a_separate_generating_loss_model_when_given():
+    doc = _doc("lyriq_stock_rwd")
+    doc["drive_units"][0]["regen_loss_model"] = {
+        "kind": "efficiency_map",
+        "speed_rpm": [0, 16000],
+        "torque_nm": [0, 440],
+        "efficiency": [[0.8, 0.8], [0.8, 0.8]],
+    }
+    unit = Vehicle(parse_spec(doc)).rear
+    w = np.array([500.0, 500.0])
+    t = np.array([100.0, -100.0])
+    p, loss = unit.electrical_power_w(t, w)
+    assert loss[0] == pytest.approx(
+        float(Vehicle(reference_spec("lyriq_stock_rwd")).rear.loss(100.0, 500.0))
+    )
+    assert p[1] == pytest.approx(-0.8 * 100.0 * 500.0)  # electrical out = eta x mechanical in
+    worse = run_test(parse_spec(doc), "udds")["energy_kwh_per_100mi"]
+    assert worse > run_test(reference_spec("lyriq_stock_rwd"), "udds")["energy_kwh_per_100mi"]

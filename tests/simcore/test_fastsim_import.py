@@ -133,7 +133,7 @@ def _simcore_run(bolt, cycle: str):
 
 
 @pytest.mark.parametrize("cycle", ["udds", "hwfet"])
-def test_the_imported_bolt_lands_near_fastsims_own_result(bolt, cycle):
+def test_the_imported_bolt_lands_within_3_percent_of_fastsims_own_result(bolt, cycle):
     fsim = pytest.importorskip("fastsim")
     import warnings
 
@@ -142,30 +142,23 @@ def test_the_imported_bolt_lands_near_fastsims_own_result(bolt, cycle):
         veh = fsim.Vehicle.from_resource(BOLT_RESOURCE)
         fastsim = _fastsim_kwh_per_mi(fsim, veh, cycle)
     res = _simcore_run(bolt, cycle)
-    miles = res.distance_m[-1] / MILE_M
-    simcore = res.energies_j()["battery"] / J_PER_KWH / miles
-    # FASTSim 3.1 evaluates its [0, 1] power-fraction curve at the signed (negative) fraction
-    # when regenerating, which clamps to the zero-power efficiency: every regenerated watt is
-    # converted at eta(0) = 87.4 %, while simcore (and the physics) use eta(|P| / P_max). Put
-    # simcore's regen through FASTSim's convention and the two agree; the remaining difference
-    # is the mapping itself.
-    eta0 = 0.8736113907685258
-    w = res.motor_speed_front_radps
-    p_mech = res.motor_torque_front_nm * w
-    regen = p_mech < 0
-    p_elec = res.electrical_power_front_w
-    shift_j = np.sum((p_mech[regen] * eta0 - p_elec[regen]) * res.dt_s[regen])
-    simcore_fastsim_regen = simcore + shift_j / J_PER_KWH / miles
-    assert simcore_fastsim_regen == pytest.approx(fastsim, rel=0.005)
-    # the figure as simcore reports it: HWFET within 3 % of FASTSim; UDDS, with 2.6 MJ of
-    # braking on 3.8 MJ of battery energy, 4.3 % below (the regen convention above)
-    tolerance = {"udds": 0.05, "hwfet": 0.03}[cycle]
-    assert simcore == pytest.approx(fastsim, rel=tolerance)
+    simcore = res.energies_j()["battery"] / J_PER_KWH / (res.distance_m[-1] / MILE_M)
+    assert simcore == pytest.approx(fastsim, rel=0.03)
+
+
+def test_the_import_carries_fastsims_regen_convention(bolt):
+    """FASTSim 3.1 reads its [0, 1] power-fraction curve at the signed fraction, so every
+    generated watt is converted at the curve's first efficiency: the import's generating map."""
+    res = _simcore_run(bolt, "udds")
+    p_mech = res.motor_torque_front_nm * res.motor_speed_front_radps
+    regen = p_mech < -1.0
+    eta = res.electrical_power_front_w[regen] / p_mech[regen]
+    assert np.allclose(eta, 0.8736113907685258, rtol=1e-9)
 
 
 def test_with_fastsims_curve_mirrored_for_regen_the_two_agree(bolt, bolt_data):
-    """Like with like: FASTSim accepts an efficiency curve over [-1, 1]; mirrored, it converts
-    regen at eta(|P| / P_max) as simcore does, and the two agree to a fraction of a percent."""
+    """Like with like the other way: FASTSim accepts an efficiency curve over [-1, 1]; mirrored,
+    it converts regen at eta(|P| / P_max), as the import does without its generating map."""
     fsim = pytest.importorskip("fastsim")
     import warnings
 
@@ -178,12 +171,15 @@ def test_with_fastsims_curve_mirrored_for_regen_the_two_agree(bolt, bolt_data):
     curve["grid"] = [[-v for v in x[::-1]][:-1] + x]
     curve["values"] = y[::-1][:-1] + y
     em.pop("eff_interp_at_max_input", None)  # derived from the curve when the vehicle loads
+    symmetric = copy.deepcopy(bolt)
+    for unit in symmetric["drive_units"]:
+        del unit["regen_loss_model"]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         veh = fsim.Vehicle.from_yaml(yaml.safe_dump(data))
         for cycle in ("udds", "hwfet"):
             fastsim = _fastsim_kwh_per_mi(fsim, veh, cycle)
-            simcore = run_test(parse_spec(bolt), cycle)["energy_kwh_per_100mi"] / 100.0
+            simcore = run_test(parse_spec(symmetric), cycle)["energy_kwh_per_100mi"] / 100.0
             assert simcore == pytest.approx(fastsim, rel=0.005), cycle
 
 
