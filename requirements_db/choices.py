@@ -72,6 +72,7 @@ class Verdict(models.TextChoices):
 class EvidenceSource(models.TextChoices):
     RUN = "run", "Simulation run"
     TEST_LOG = "test_log", "Uploaded test log"
+    SCENARIO = "scenario", "PSC logic scenario"
 
 
 class VerificationStatus(models.TextChoices):

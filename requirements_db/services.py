@@ -1,13 +1,15 @@
 """Requirement services: verdicts from measurable criteria, verification evidence and the
 status roll-up, test-log parsing, and loading a requirement set.
 
-Evidence (a Verification) links a test case to a succeeded run or an uploaded test log; its
-verdict is the test case's criterion applied to the value measured. It goes stale when, after
-it was judged, the architecture's spec no longer equals the spec the run simulated, simcore's
-version differs from the run's, or the test case or one of its requirements changed (their
-change history says so). A requirement's status rolls up from the newest evidence of each of
-its test cases (and of its child requirements): failed if any current evidence failed, stale
-if any is stale, verified if every test case has passing current evidence, else not verified.
+Evidence (a Verification) links a test case to a succeeded run, an uploaded test log or a run
+of the PSC logic scenario the test case names; its verdict is the test case's criterion applied
+to the value measured, or the scenario's own pass/fail. It goes stale when, after it was judged,
+the architecture's spec no longer equals the spec the run simulated, simcore's version differs
+from the run's (or from the one that ran the scenario), the scenario file's SHA-256 differs, or
+the test case or one of its requirements changed (their change history says so). A
+requirement's status rolls up from the newest evidence of each of its test cases (and of its
+child requirements): failed if any current evidence failed, stale if any is stale, verified if
+every test case has passing current evidence, else not verified.
 
 The requirement-set file (fixtures/requirements/*.json) holds ``requirements``, ``test_legs``
 and ``test_cases``; loading it is keyed by identifier and saves only rows that differ, so
@@ -17,6 +19,7 @@ loading the same file twice changes nothing (and writes no history).
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
@@ -28,6 +31,7 @@ from typing import Any
 from django.contrib.contenttypes.models import ContentType
 from django.core.exceptions import ValidationError
 from django.db import transaction
+from django.db.models import Max, OuterRef, Subquery
 
 from evstudy.sync import sync_row
 from requirements_db.choices import METRICS, Comparator, Verdict, VerificationStatus
@@ -40,6 +44,7 @@ from requirements_db.models import (
     TestLog,
     Verification,
 )
+from requirements_db.scenarios import ScenarioNotFoundError, scenario_path, sha256_of
 
 _COMPARE = {
     Comparator.LE: lambda value, threshold: value <= threshold,
@@ -192,6 +197,62 @@ def verify_with_test_log(
     return _create(test_case, value, test_log=test_log, user=user, note=note)
 
 
+@transaction.atomic
+def verify_with_scenario(test_case: TestCase, *, user: Any = None, note: str = "") -> Verification:
+    """Run the PSC logic scenario the test case names and store its verdict as evidence.
+
+    The file is read once: the bytes hashed are the bytes run, so the stored SHA-256 always
+    describes the scenario that produced the verdict. A scenario that is not valid
+    (simcore.scenario.ScenarioError) is refused with the message on ``scenario``.
+    """
+    import simcore
+    from tradestudy.jobs import json_safe, simcore_version
+
+    if not test_case.scenario:
+        raise ValidationError({"scenario": f"{test_case.identifier} names no scenario"})
+    try:
+        path = scenario_path(test_case.scenario)
+    except ScenarioNotFoundError as exc:
+        raise ValidationError({"scenario": str(exc)}) from None
+    data = path.read_bytes()
+    try:
+        result = simcore.run_scenario(json.loads(data))
+    except json.JSONDecodeError as exc:
+        raise ValidationError({"scenario": f"{path.name}: line {exc.lineno}: {exc.msg}"}) from None
+    except simcore.SimcoreInputError as exc:
+        raise ValidationError({"scenario": f"{path.name}: {exc}"}) from None
+    verification = Verification(
+        test_case=test_case,
+        scenario=test_case.scenario,
+        scenario_sha256=hashlib.sha256(data).hexdigest(),
+        simcore_version=simcore_version(),
+        results=json_safe(result.to_dict()),
+        verdict=Verdict.PASSED if result.passed else Verdict.FAILED,
+        created_by=user if getattr(user, "is_authenticated", False) else None,
+        note=note,
+    )
+    verification.full_clean()
+    verification.save()
+    return verification
+
+
+def verify_scenarios(*, user: Any = None, only_outdated: bool = True) -> list[Verification]:
+    """Run the scenario of every test case that names one; return the new evidence.
+
+    With ``only_outdated`` a test case whose newest evidence is a current scenario verdict is
+    skipped, so running this twice in a row runs nothing the second time.
+    """
+    made = []
+    for test_case in TestCase.objects.exclude(scenario="").order_by("identifier"):
+        if only_outdated:
+            evidence = case_evidence(test_case)
+            current = evidence.verification is not None and not evidence.stale_reasons
+            if current and evidence.verification.scenario == test_case.scenario:
+                continue
+        made.append(verify_with_scenario(test_case, user=user))
+    return made
+
+
 def _create(test_case: TestCase, value: float, *, user: Any, note: str, **source: Any):
     verification = Verification(
         test_case=test_case,
@@ -226,24 +287,92 @@ def _changed_after(instances: Iterable[Any], moment: Any) -> list[Any]:
     return [i for i in instances if str(i.pk) in changed]
 
 
-def staleness(verification: Verification) -> list[str]:
+class EvidenceIndex:
+    """What staleness needs to know, looked up once: architecture specs, scenario file hashes
+    and the time of the last change of each requirement and test case.
+
+    A page judging every requirement would otherwise query the same rows once per evidence.
+    """
+
+    def __init__(self) -> None:
+        self._specs: dict[int, dict] = {}
+        self._hashes: dict[str, str | None] = {}
+        self._last_change: dict[tuple[int, str], Any] | None = None
+
+    def spec_of(self, architecture: Any) -> dict:
+        if architecture.pk not in self._specs:
+            self._specs[architecture.pk] = architecture.to_spec()
+        return self._specs[architecture.pk]
+
+    def scenario_sha256(self, name: str) -> str | None:
+        """The scenario file's hash now; None when the file is gone."""
+        if name not in self._hashes:
+            try:
+                self._hashes[name] = sha256_of(scenario_path(name))
+            except ScenarioNotFoundError:
+                self._hashes[name] = None
+        return self._hashes[name]
+
+    def changed_after(self, instances: Iterable[Any], moment: Any) -> list[Any]:
+        instances = list(instances)
+        if not instances:
+            return []
+        if self._last_change is None:
+            types = ContentType.objects.get_for_models(Requirement, TestCase).values()
+            rows = (
+                ChangeRecord.objects.filter(content_type__in=list(types))
+                .values("content_type_id", "object_id")
+                .annotate(last=Max("changed_at"))
+            )
+            self._last_change = {
+                (row["content_type_id"], row["object_id"]): row["last"] for row in rows
+            }
+        content_type = ContentType.objects.get_for_model(type(instances[0]))
+        return [
+            i
+            for i in instances
+            if (last := self._last_change.get((content_type.pk, str(i.pk)))) is not None
+            and last > moment
+        ]
+
+
+class _DirectLookups(EvidenceIndex):
+    """Staleness of a single piece of evidence: query the change history directly."""
+
+    def changed_after(self, instances: Iterable[Any], moment: Any) -> list[Any]:
+        return _changed_after(instances, moment)
+
+
+def staleness(verification: Verification, index: EvidenceIndex | None = None) -> list[str]:
     """Why a piece of evidence is no longer current (empty when it is current)."""
     from tradestudy.jobs import simcore_version
 
+    index = index or _DirectLookups()
     reasons = []
     run = verification.run
     if run is not None:
-        if run.architecture.to_spec() != run.spec:
+        if index.spec_of(run.architecture) != run.spec:
             reasons.append(f"architecture {run.architecture.name!r} changed after the run")
         if run.simcore_version != simcore_version():
             reasons.append(
                 f"simcore changed after the run ({run.simcore_version or 'unknown'} -> "
                 f"{simcore_version()})"
             )
+    if verification.scenario:
+        now = index.scenario_sha256(verification.scenario)
+        if now is None:
+            reasons.append(f"scenario file {verification.scenario}.json is gone")
+        elif now != verification.scenario_sha256:
+            reasons.append(f"scenario {verification.scenario} changed after the verdict")
+        if verification.simcore_version != simcore_version():
+            reasons.append(
+                f"simcore changed after the scenario run "
+                f"({verification.simcore_version or 'unknown'} -> {simcore_version()})"
+            )
     test_case = verification.test_case
-    if _changed_after([test_case], verification.judged_at):
+    if index.changed_after([test_case], verification.judged_at):
         reasons.append(f"test case {test_case.identifier} changed after the verdict")
-    for requirement in _changed_after(test_case.requirements.all(), verification.judged_at):
+    for requirement in index.changed_after(test_case.requirements.all(), verification.judged_at):
         reasons.append(f"requirement {requirement.identifier} changed after the verdict")
     return reasons
 
@@ -318,6 +447,59 @@ def status_counts(requirements: Iterable[Requirement] | None = None) -> dict[str
     return counts
 
 
+def all_requirement_statuses() -> dict[int, RequirementStatus]:
+    """requirement_status of every requirement, computed together in a fixed number of queries.
+
+    The same rule as requirement_status (the tests hold the two equal); the dashboard and the
+    traceability matrix use this so that their cost does not grow with one query per row.
+    """
+    index = EvidenceIndex()
+    requirements = {r.pk: r for r in Requirement.objects.order_by("identifier")}
+    newest = Verification.objects.filter(test_case=OuterRef("pk")).order_by("-judged_at", "-id")
+    cases = list(
+        TestCase.objects.order_by("identifier")
+        .annotate(newest_id=Subquery(newest.values("id")[:1]))
+        .prefetch_related("requirements")
+    )
+    verifications = Verification.objects.select_related(
+        "run__architecture__body",
+        "run__architecture__battery",
+        "run__architecture__front_drive_unit",
+        "run__architecture__rear_drive_unit",
+        "test_log",
+    ).in_bulk([c.newest_id for c in cases if c.newest_id])
+    evidence_of: dict[int, list[CaseEvidence]] = {pk: [] for pk in requirements}
+    for case in cases:
+        verification = verifications.get(case.newest_id)
+        if verification is not None:
+            verification.test_case = case  # the prefetched requirements come along
+        reasons = staleness(verification, index) if verification else []
+        evidence = CaseEvidence(case, verification, reasons)
+        for requirement in case.requirements.all():
+            evidence_of[requirement.pk].append(evidence)
+    children: dict[int | None, list[Requirement]] = {}
+    for requirement in requirements.values():
+        children.setdefault(requirement.parent_id, []).append(requirement)
+    statuses: dict[int, RequirementStatus] = {}
+
+    def resolve(requirement: Requirement, seen: frozenset) -> RequirementStatus:
+        if requirement.pk in statuses and not seen:
+            return statuses[requirement.pk]
+        seen = seen | {requirement.pk}
+        kids = [
+            resolve(child, seen)
+            for child in children.get(requirement.pk, [])
+            if child.pk not in seen
+        ]
+        cases_ = evidence_of[requirement.pk]
+        status = roll_up([c.status for c in cases_] + [c.status for c in kids])
+        return RequirementStatus(requirement, status, cases_, kids)
+
+    for requirement in requirements.values():
+        statuses[requirement.pk] = resolve(requirement, frozenset())
+    return statuses
+
+
 REQUIREMENT_FIELDS = (
     "title",
     "text",
@@ -338,6 +520,7 @@ TEST_CASE_FIELDS = (
     "post_processing",
     "passing_criteria",
     "test",
+    "scenario",
     "metric",
     "comparator",
     "threshold",

@@ -29,6 +29,7 @@ from requirements_db.services import (
     requirement_status,
     status_counts,
     verify_with_run,
+    verify_with_scenario,
     verify_with_test_log,
 )
 from tradestudy.models import Architecture
@@ -168,6 +169,19 @@ class TestCaseViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
         "test": Filter("test"),
         "requirement": Filter("requirements__id", int),
     }
+
+    @extend_schema(request=None, responses={201: s.VerificationSerializer})
+    @action(detail=True, methods=["post"], url_path="run-scenario")
+    def run_scenario(self, request, pk=None):
+        """Run the PSC logic scenario this test case names; 201 with the new evidence."""
+        # A refused scenario (none named, file gone, invalid) is a model ValidationError,
+        # which the API's exception handler answers as 400 naming the field.
+        verification = verify_with_scenario(self.get_object(), user=request.user)
+        return Response(
+            s.VerificationSerializer(verification, context=self.get_serializer_context()).data,
+            status=status.HTTP_201_CREATED,
+            headers={"Location": f"/api/v1/verifications/{verification.pk}/"},
+        )
 
 
 class TestLogViewSet(

@@ -132,6 +132,12 @@ class TestCase(MeasurableMixin):
     test = models.CharField(
         max_length=20, blank=True, help_text="simcore test giving the metric, e.g. ivm60"
     )
+    scenario = models.CharField(
+        max_length=100,
+        blank=True,
+        help_text="PSC logic scenario verifying this case: a file name in fixtures/scenarios/ "
+        "without .json, e.g. pm_power_up_nominal",
+    )
     requirements = models.ManyToManyField(Requirement, related_name="test_cases", blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
     updated_at = models.DateTimeField(auto_now=True)
@@ -148,3 +154,10 @@ class TestCase(MeasurableMixin):
         signals = self.required_signals
         if not isinstance(signals, list) or not all(isinstance(s, str) for s in signals):
             raise ValidationError({"required_signals": "must be a list of signal names"})
+        if self.scenario:
+            from requirements_db.scenarios import ScenarioNotFoundError, scenario_path
+
+            try:
+                scenario_path(self.scenario)
+            except ScenarioNotFoundError as exc:
+                raise ValidationError({"scenario": str(exc)}) from None

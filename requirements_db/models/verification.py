@@ -1,8 +1,11 @@
-"""Evidence: a simulation run or an uploaded test log attached to a test case, with its verdict.
+"""Evidence: a simulation run, an uploaded test log or a PSC logic scenario run attached to a
+test case, with its verdict.
 
 The criterion (metric, comparator, threshold) is copied at the time of judging, so a verdict
 shows what it was judged against even after the test case changes; the change makes the
-evidence stale (requirements_db.services.staleness).
+evidence stale (requirements_db.services.staleness). A scenario verdict has no metric: it is
+the scenario's own pass/fail, and the evidence keeps the scenario file's SHA-256 and the simcore
+version that ran it, so editing either makes it stale.
 """
 
 from __future__ import annotations
@@ -58,9 +61,22 @@ class Verification(models.Model):
     test_log = models.ForeignKey(
         TestLog, on_delete=models.PROTECT, null=True, blank=True, related_name="verifications"
     )
-    metric = models.CharField(max_length=50, choices=METRIC_CHOICES)
-    comparator = models.CharField(max_length=2, choices=Comparator)
-    threshold = models.FloatField()
+    scenario = models.CharField(
+        max_length=100, blank=True, help_text="the scenario run, by its fixtures/scenarios name"
+    )
+    scenario_sha256 = models.CharField(
+        max_length=64, blank=True, help_text="SHA-256 of the scenario file as it was run"
+    )
+    simcore_version = models.CharField(
+        max_length=50, blank=True, help_text="simcore version that ran the scenario"
+    )
+    results = models.JSONField(
+        null=True, blank=True, help_text="the scenario's result object (expectations, trace)"
+    )
+    # Blank for scenario evidence, whose verdict is the scenario's own pass/fail.
+    metric = models.CharField(max_length=50, choices=METRIC_CHOICES, blank=True)
+    comparator = models.CharField(max_length=2, choices=Comparator, blank=True)
+    threshold = models.FloatField(null=True, blank=True)
     unit = models.CharField(max_length=30, blank=True)
     measured_value = models.FloatField(null=True, blank=True)
     verdict = models.CharField(max_length=10, choices=Verdict)
@@ -74,10 +90,11 @@ class Verification(models.Model):
         ordering = ["-judged_at", "-id"]
         constraints = [
             models.CheckConstraint(
-                condition=models.Q(run__isnull=False, test_log__isnull=True)
-                | models.Q(run__isnull=True, test_log__isnull=False),
+                condition=models.Q(run__isnull=False, test_log__isnull=True, scenario="")
+                | models.Q(run__isnull=True, test_log__isnull=False, scenario="")
+                | (models.Q(run__isnull=True, test_log__isnull=True) & ~models.Q(scenario="")),
                 name="verification_has_one_source",
-                violation_error_message="Evidence is either a run or a test log.",
+                violation_error_message="Evidence is either a run, a test log or a scenario.",
             )
         ]
 
@@ -86,8 +103,12 @@ class Verification(models.Model):
 
     @property
     def criterion_text(self) -> str:
+        if self.scenario:
+            return f"scenario {self.scenario} passes"
         return f"{self.metric} {self.comparator} {self.threshold:g} {self.unit}".rstrip()
 
     @property
     def source(self) -> str:
+        if self.scenario:
+            return "scenario"
         return "run" if self.run_id else "test_log"

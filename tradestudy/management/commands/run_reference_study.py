@@ -1,11 +1,14 @@
-"""``manage.py run_reference_study``: run the reference studies in this process through simcore.
+"""``manage.py run_reference_study``: run the reference studies in this process through simcore,
+then the PSC logic scenarios the test plan names (requirements_db.services.verify_scenarios).
 
-Runs that already succeeded for the same spec and simcore version are kept, so a second call
-only runs what is new; ``--force`` runs everything again.
+Runs that already succeeded for the same spec and simcore version are kept, and a scenario whose
+newest verdict is still current is not run again, so a second call only runs what is new;
+``--force`` runs everything again.
 """
 
 from django.core.management.base import BaseCommand, CommandError
 
+from requirements_db.services import verify_scenarios
 from tradestudy.models import Study
 from tradestudy.services import run_study_inline
 
@@ -36,3 +39,10 @@ class Command(BaseCommand):
             if failed:
                 for run in study.runs.filter(status="failed").order_by("created_at")[:5]:
                     self.stderr.write(f"  {run.architecture} / {run.test}: {run.error}")
+        if studies:
+            return  # a chosen study only; the scenarios belong to the full reference run
+        made = verify_scenarios(only_outdated=not force)
+        failed = [v for v in made if v.verdict == "failed"]
+        self.stdout.write(f"PSC scenarios: {len(made)} run, {len(failed)} failed")
+        for verification in failed:
+            self.stderr.write(f"  {verification.test_case.identifier}: {verification.scenario}")
