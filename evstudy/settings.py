@@ -19,6 +19,7 @@ from evstudy.env import (
     env_redis_url,
     env_secret_key,
 )
+from evstudy.web.headers import immutable_vendor_headers
 
 BASE_DIR = Path(__file__).resolve().parent.parent
 
@@ -58,6 +59,7 @@ INSTALLED_APPS = [
     "rest_framework",
     "drf_spectacular",
     "evstudy.api",
+    "evstudy.web",
     "tradestudy",
     "requirements_db",
 ]
@@ -68,6 +70,8 @@ MIDDLEWARE = [
     "evstudy.log.RequestIdMiddleware",
     "django.middleware.security.SecurityMiddleware",
     "whitenoise.middleware.WhiteNoiseMiddleware",
+    # After WhiteNoise, so the Server-Timing header measures pages, not static files.
+    "evstudy.web.middleware.ServerTimingMiddleware",
     "django.contrib.sessions.middleware.SessionMiddleware",
     "django.middleware.common.CommonMiddleware",
     "django.middleware.csrf.CsrfViewMiddleware",
@@ -90,6 +94,7 @@ TEMPLATES = [
                 "django.template.context_processors.request",
                 "django.contrib.auth.context_processors.auth",
                 "django.contrib.messages.context_processors.messages",
+                "evstudy.web.context_processors.web",
             ],
         },
     },
@@ -116,6 +121,19 @@ STATIC_ROOT = BASE_DIR / "staticfiles"
 # STATIC_ROOT (filled by collectstatic in the image build).
 WHITENOISE_USE_FINDERS = DEBUG
 WHITENOISE_AUTOREFRESH = DEBUG
+# plotly.js comes from the installed plotly package (no CDN: a deployment may be offline),
+# under a versioned path that is cached for a year.
+STATICFILES_FINDERS = [
+    "django.contrib.staticfiles.finders.FileSystemFinder",
+    "django.contrib.staticfiles.finders.AppDirectoriesFinder",
+    "evstudy.web.finders.PlotlyJsFinder",
+]
+WHITENOISE_ADD_HEADERS_FUNCTION = immutable_vendor_headers
+
+LOGIN_URL = "login"
+LOGIN_REDIRECT_URL = "home"
+LOGOUT_REDIRECT_URL = "login"
+
 # Production: hashed, compressed files with far-future caching (collectstatic writes the
 # manifest); with DEBUG the plain storage, so no collectstatic is needed.
 STORAGES = {

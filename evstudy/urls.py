@@ -1,12 +1,15 @@
-"""URL configuration: the admin and the REST API (/api/v1/); the apps add their pages here."""
+"""URL configuration: the pages (home, login, trade study, requirements), the admin and the
+REST API (/api/v1/)."""
 
 from django.contrib import admin
 from django.urls import include, path
-from django.views.generic import RedirectView
 
 urlpatterns = [
-    # Until the comparison pages exist, the admin is the way in.
-    path("", RedirectView.as_view(url="/admin/", permanent=False)),
+    path("", include("evstudy.web.urls")),
+    path("", include("tradestudy.urls", namespace="tradestudy")),
+    path("", include("requirements_db.urls", namespace="requirements_db")),
     path("admin/", admin.site.urls),
     path("api/v1/", include("evstudy.api.urls", namespace="api")),
 ]
+
+handler404 = "evstudy.api.exceptions.not_found"

@@ -111,13 +111,24 @@ def submit_run(
     return run
 
 
-def submit_study(study: Study, *, user: Any = None) -> list[Run]:
-    """Create one queued run per combination of ``study`` and dispatch them as one group."""
+def submit_study(
+    study: Study,
+    *,
+    user: Any = None,
+    combinations: Iterable[tuple[Architecture, str, str, bool | None]] | None = None,
+) -> list[Run]:
+    """Create one queued run per combination of ``study`` and dispatch them as one group.
+
+    ``combinations`` (architecture, test, strategy, regen) replaces the study's full product,
+    e.g. to run only the figures a comparison page is missing.
+    """
     from tradestudy.services import study_combinations
 
+    if combinations is None:
+        combinations = study_combinations(study)
     runs = [
         queue_run(architecture, test, strategy, regen, study=study, user=user)
-        for architecture, test, strategy, regen in study_combinations(study)
+        for architecture, test, strategy, regen in combinations
     ]
     Study.objects.filter(pk=study.pk).update(
         status=RunStatus.SUCCEEDED if not runs else RunStatus.QUEUED,

@@ -1,0 +1,53 @@
+"""Forms of the requirements pages."""
+
+from __future__ import annotations
+
+from django import forms
+
+from requirements_db.choices import Category, VerificationMethod, VerificationStatus, VModelLevel
+from tradestudy.choices import RunStatus
+from tradestudy.models import Run
+
+
+def _blank(choices) -> list[tuple[str, str]]:
+    return [("", "any"), *choices]
+
+
+class RequirementFilterForm(forms.Form):
+    q = forms.CharField(required=False, label="Text", help_text="identifier, title or text")
+    category = forms.ChoiceField(required=False, choices=_blank(Category.choices))
+    status = forms.ChoiceField(required=False, choices=_blank(VerificationStatus.choices))
+    vmodel_level = forms.ChoiceField(
+        required=False, choices=_blank(VModelLevel.choices), label="V-model level"
+    )
+    verification_method = forms.ChoiceField(
+        required=False, choices=_blank(VerificationMethod.choices), label="Verification method"
+    )
+
+
+def runs_for(test_case, limit: int = 50):
+    """Succeeded runs that can verify ``test_case``: its test, or an all/range run holding it."""
+    runs = Run.objects.filter(status=RunStatus.SUCCEEDED).select_related("architecture")
+    if test_case.test:
+        tests = {test_case.test, "all"}
+        if test_case.test in ("udds", "hwfet"):
+            tests.add("range")
+        runs = runs.filter(test__in=tests)
+    return runs.defer("spec", "results").order_by("-finished_at")[:limit]
+
+
+class AttachRunForm(forms.Form):
+    run = forms.ModelChoiceField(queryset=Run.objects.none(), label="Run")
+    note = forms.CharField(required=False, max_length=500)
+
+    def __init__(self, test_case, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.test_case = test_case
+        self.fields["run"].queryset = Run.objects.filter(
+            pk__in=[r.pk for r in runs_for(test_case)]
+        ).select_related("architecture")
+        self.fields["run"].label_from_instance = lambda run: (
+            f"{run.architecture.name} / {run.test} / {run.strategy or 'spec strategy'} / "
+            f"{run.finished_at:%Y-%m-%d %H:%M}"
+        )
+        self.prefix = f"case-{test_case.pk}"

@@ -1,0 +1,20 @@
+"""URLs of the requirements pages (namespace ``requirements_db``)."""
+
+from django.urls import path
+
+from . import views
+
+app_name = "requirements_db"
+
+urlpatterns = [
+    path("requirements/", views.dashboard, name="dashboard"),
+    path("requirements/matrix/", views.matrix, name="matrix"),
+    path("requirements/scenarios/run/", views.run_all_scenarios, name="run-all-scenarios"),
+    path("requirements/<int:pk>/", views.requirement_detail, name="requirement-detail"),
+    path(
+        "requirements/<int:requirement_pk>/test-cases/<int:pk>/attach-run/",
+        views.attach_run,
+        name="attach-run",
+    ),
+    path("test-cases/<int:pk>/run-scenario/", views.run_scenario, name="run-scenario"),
+]

@@ -1,0 +1,461 @@
+"""The architecture comparison: figures from stored runs, the strategy and range tables, and
+the chart specs of the comparison page (drawn in the browser by evstudy/web/static/web/charts.js).
+
+Figures come from succeeded runs only; for each architecture, test, strategy and regen setting
+the newest run counts. A test's figure for an architecture is the newest run with the spec's own
+strategy and regen setting (asked for explicitly or left to the spec). Time series stay in the
+database and are fetched by the page from the runs' series endpoint, so the page itself stays
+small; envelopes and pedal maps are computed here from simcore's drive-unit model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from django.urls import reverse
+
+from simcore.spec import parse_spec
+from simcore.units import MPH_TO_MPS, RPM_TO_RADPS
+from simcore.vehicle import Vehicle
+from tradestudy.choices import RunStatus
+from tradestudy.models import Architecture, Run
+
+ALL_TESTS = ("ivm60", "50-70", "braking", "udds", "hwfet", "us06", "wltc3b", "range")
+TRACE_CYCLES = ("udds", "hwfet", "us06", "wltc3b")
+STRATEGY_CYCLES = ("udds", "hwfet")
+# GO is an offline lower bound over a whole cycle, not a controller a team would compare
+# run by run here; it stays available through studies and the API.
+TABLE_STRATEGIES = ("FR", "TA", "UO", "PO", "POIR", "POTA")
+PEDAL_SPEEDS_MPH = (0, 30, 60, 90)
+SERIES_NAMES = "speed_mps,reference_mps,soc,axle_torque_front_nm,axle_torque_rear_nm"
+
+# (label, test, result key, unit, decimals)
+FIGURES = (
+    ("IVM to 60 mph", "ivm60", "ivm60_s", "s", 2),
+    ("50-70 mph", "50-70", "t50_70_s", "s", 2),
+    ("60-0 mph braking", "braking", "braking_distance_m", "m", 1),
+    ("UDDS energy", "udds", "energy_kwh_per_100mi", "kWh/100 mi", 1),
+    ("UDDS", "udds", "mpge", "MPGe", 0),
+    ("HWFET energy", "hwfet", "energy_kwh_per_100mi", "kWh/100 mi", 1),
+    ("HWFET", "hwfet", "mpge", "MPGe", 0),
+    ("US06 energy", "us06", "energy_kwh_per_100mi", "kWh/100 mi", 1),
+    ("US06", "us06", "mpge", "MPGe", 0),
+    ("WLTC 3b energy", "wltc3b", "energy_kwh_per_100mi", "kWh/100 mi", 1),
+    ("WLTC 3b", "wltc3b", "mpge", "MPGe", 0),
+    ("Combined range", "range", "range_combined_mi", "mi", 0),
+    ("Adjusted range", "range", "range_adjusted_mi", "mi", 0),
+)
+
+
+def _number(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if np.isfinite(value) else None
+
+
+@dataclass
+class ArchitectureRuns:
+    """The newest succeeded run of one architecture per (test, strategy, regen)."""
+
+    architecture: Architecture
+    runs: dict[tuple[str, str, bool | None], Run] = field(default_factory=dict)
+
+    def own(self, test: str) -> Run | None:
+        """The newest run of ``test`` with the spec's own strategy and regen setting."""
+        arch = self.architecture
+        candidates = [
+            run
+            for (t, strategy, regen), run in self.runs.items()
+            if t == test
+            and strategy in ("", arch.strategy)
+            and (regen is None or regen == arch.regen)
+        ]
+        return max(candidates, key=_finished, default=None)
+
+    def any(self, test: str) -> Run | None:
+        """The spec's own run of ``test`` or, failing that, the newest run of it at all."""
+        own = self.own(test)
+        if own is not None:
+            return own
+        candidates = [run for (t, _, _), run in self.runs.items() if t == test]
+        return max(candidates, key=_finished, default=None)
+
+    def figure(self, test: str, key: str) -> float | None:
+        run = self.own(test)
+        if run is not None:
+            return _number((run.results or {}).get(key))
+        # An "all" run holds every single test under its name.
+        whole = self.own("all")
+        if whole is not None:
+            part = (whole.results or {}).get(test) or {}
+            return _number(part.get(key))
+        return None
+
+    def strategy_energy(self, cycle: str, strategy: str, regen: bool) -> float | None:
+        run = self.runs.get((cycle, strategy, regen))
+        if (
+            run is None
+            and strategy == self.architecture.strategy
+            and regen == self.architecture.regen
+        ):
+            run = self.runs.get((cycle, "", None))
+        return _number((run.results or {}).get("energy_kwh_per_100mi")) if run else None
+
+
+def _finished(run: Run):
+    return (run.finished_at is not None, run.finished_at, run.created_at)
+
+
+def runs_by_architecture(architectures: list[Architecture]) -> list[ArchitectureRuns]:
+    """One query for every succeeded run of the architectures; the newest per combination."""
+    out = {arch.pk: ArchitectureRuns(arch) for arch in architectures}
+    runs = (
+        Run.objects.filter(architecture__in=architectures, status=RunStatus.SUCCEEDED)
+        .defer("spec")
+        .order_by("finished_at", "created_at")
+    )
+    for run in runs:
+        # Ordered oldest first: a newer run of the same combination replaces the older one.
+        out[run.architecture_id].runs[(run.test, run.strategy, run.regen)] = run
+    return [out[arch.pk] for arch in architectures]
+
+
+def missing_combinations(
+    table: list[ArchitectureRuns],
+) -> list[tuple[Architecture, str, str, bool | None]]:
+    """The runs the comparison lacks: every test with the spec's own settings, and the
+    strategy table's cycles for every strategy with regen on and off."""
+    missing = []
+    for entry in table:
+        arch = entry.architecture
+        for test in ALL_TESTS:
+            if entry.own(test) is None:
+                missing.append((arch, test, "", None))
+        for cycle in STRATEGY_CYCLES:
+            for strategy in TABLE_STRATEGIES:
+                for regen in (True, False):
+                    if entry.strategy_energy(cycle, strategy, regen) is None:
+                        missing.append((arch, cycle, strategy, regen))
+    return missing
+
+
+def spec_rows(architectures: list[Architecture]) -> list[tuple[str, list[str]]]:
+    """The spec table: one row per property, one column per architecture."""
+
+    def unit_text(unit) -> str:
+        if unit is None:
+            return "-"
+        torque = f", {unit.peak_torque_nm:g} N·m" if unit.peak_torque_nm else ""
+        ratio = f", ratio {unit.gear_ratio:g}" if unit.gear_ratio else ""
+        return f"{unit.name or 'generic'}: {unit.peak_power_kw:g} kW{torque}{ratio}"
+
+    def number(value, unit="") -> str:
+        return "-" if value is None else f"{value:g}{unit}"
+
+    rows = [
+        ("Layout", [a.layout for a in architectures]),
+        ("Body", [a.body.name for a in architectures]),
+        ("Mass", [number(a.body.mass_kg, " kg") for a in architectures]),
+        ("Drag coefficient", [number(a.body.drag_coefficient) for a in architectures]),
+        ("Frontal area", [number(a.body.frontal_area_m2, " m²") for a in architectures]),
+        (
+            "Battery",
+            [
+                number(a.battery.capacity_kwh, " kWh") if a.battery else "default"
+                for a in architectures
+            ],
+        ),
+        ("Front drive unit", [unit_text(a.front_drive_unit) for a in architectures]),
+        ("Rear drive unit", [unit_text(a.rear_drive_unit) for a in architectures]),
+        ("Strategy", [a.strategy for a in architectures]),
+        ("Regen", ["on" if a.regen else "off" for a in architectures]),
+    ]
+    return rows
+
+
+def figure_rows(table: list[ArchitectureRuns]) -> list[dict]:
+    rows = []
+    for label, test, key, unit, decimals in FIGURES:
+        values = [entry.figure(test, key) for entry in table]
+        rows.append(
+            {
+                "label": label,
+                "unit": unit,
+                "values": [None if v is None else round(v, decimals) for v in values],
+                "test": test,
+            }
+        )
+    return rows
+
+
+def strategy_table(table: list[ArchitectureRuns]) -> list[dict]:
+    """Energy per strategy, cycle and regen setting, per architecture; rows without any
+    figure are left out."""
+    out = []
+    for entry in table:
+        rows = []
+        for strategy in TABLE_STRATEGIES:
+            cells = [
+                entry.strategy_energy(cycle, strategy, regen)
+                for cycle in STRATEGY_CYCLES
+                for regen in (True, False)
+            ]
+            if any(c is not None for c in cells):
+                rows.append(
+                    {
+                        "strategy": strategy,
+                        "cells": [None if c is None else round(c, 2) for c in cells],
+                    }
+                )
+        out.append({"architecture": entry.architecture, "rows": rows})
+    return out
+
+
+def range_rows(table: list[ArchitectureRuns]) -> list[dict]:
+    rows = []
+    for entry in table:
+        run = entry.own("range")
+        results = (run.results or {}) if run else {}
+        battery = entry.architecture.battery
+        rows.append(
+            {
+                "architecture": entry.architecture,
+                "capacity_kwh": battery.capacity_kwh if battery else None,
+                "udds": _number((results.get("udds") or {}).get("range_mi")),
+                "hwfet": _number((results.get("hwfet") or {}).get("range_mi")),
+                "combined": _number(results.get("range_combined_mi")),
+                "adjusted": _number(results.get("range_adjusted_mi")),
+            }
+        )
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# Charts
+
+
+def series_url(run: Run, part: str, names: str = SERIES_NAMES) -> str:
+    return f"{reverse('api:run-series', args=[run.pk])}?part={part}&names={names}"
+
+
+def run_chart(run: Run, part: str, chart_id: str = "chart-run") -> dict:
+    """Speed against the reference (or the procedure's speed) of one part of one run."""
+    mph = 1 / MPH_TO_MPS
+    return {
+        "id": chart_id,
+        "title": f"{run.architecture.name}: {part}",
+        "fetch": [
+            {
+                "url": series_url(run, part, "speed_mps,reference_mps"),
+                "traces": [
+                    {
+                        "y": "reference_mps",
+                        "name": "reference",
+                        "scale": mph,
+                        "line": {"dash": "dot", "color": "#222"},
+                    },
+                    {"y": "speed_mps", "name": "speed", "scale": mph},
+                ],
+            }
+        ],
+        "layout": {
+            "xaxis": {"title": {"text": "time (s)"}},
+            "yaxis": {"title": {"text": "speed (mph)"}},
+        },
+    }
+
+
+def trace_charts(table: list[ArchitectureRuns], cycle: str) -> list[dict]:
+    """Speed vs reference, front/rear axle torque and SoC on ``cycle``, fetched per run."""
+    speed, torque, soc = [], [], []
+    reference_drawn = False
+    for entry in table:
+        run = entry.any(cycle)
+        if run is None:
+            continue
+        name = entry.architecture.name
+        url = series_url(run, cycle)
+        mph = 1 / MPH_TO_MPS
+        traces = [{"y": "speed_mps", "name": name, "scale": mph}]
+        if not reference_drawn:
+            traces.insert(
+                0,
+                {
+                    "y": "reference_mps",
+                    "name": f"{cycle.upper()} reference",
+                    "scale": mph,
+                    "line": {"dash": "dot", "color": "#222"},
+                },
+            )
+            reference_drawn = True
+        speed.append({"url": url, "traces": traces})
+        axle_traces = []
+        if entry.architecture.front_drive_unit_id:
+            axle_traces.append({"y": "axle_torque_front_nm", "name": f"{name} front"})
+        if entry.architecture.rear_drive_unit_id:
+            axle_traces.append({"y": "axle_torque_rear_nm", "name": f"{name} rear"})
+        torque.append({"url": url, "traces": axle_traces})
+        soc.append({"url": url, "traces": [{"y": "soc", "name": name, "scale": 100}]})
+    if not speed:
+        return []
+    time_axis = {"title": {"text": "time (s)"}}
+    return [
+        {
+            "id": "chart-speed",
+            "title": f"Speed vs reference, {cycle.upper()}",
+            "fetch": speed,
+            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "speed (mph)"}}},
+        },
+        {
+            "id": "chart-torque",
+            "title": f"Front / rear axle torque, {cycle.upper()}",
+            "fetch": torque,
+            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "axle torque (N·m)"}}},
+        },
+        {
+            "id": "chart-soc",
+            "title": f"State of charge, {cycle.upper()}",
+            "fetch": soc,
+            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "SoC (%)"}}},
+        },
+    ]
+
+
+def energy_chart(strategies: list[dict]) -> dict | None:
+    traces = []
+    for item in strategies:
+        for index, (cycle, regen) in enumerate(
+            (c, r) for c in STRATEGY_CYCLES for r in (True, False)
+        ):
+            x = [row["strategy"] for row in item["rows"] if row["cells"][index] is not None]
+            y = [row["cells"][index] for row in item["rows"] if row["cells"][index] is not None]
+            if x:
+                setting = "on" if regen else "off"
+                label = f"{item['architecture'].name}, {cycle.upper()}, regen {setting}"
+                traces.append({"type": "bar", "x": x, "y": y, "name": label})
+    if not traces:
+        return None
+    return {
+        "id": "chart-energy",
+        "title": "Energy per strategy",
+        "traces": traces,
+        "layout": {"barmode": "group", "yaxis": {"title": {"text": "kWh/100 mi"}}},
+    }
+
+
+def _vehicle(architecture: Architecture) -> Vehicle:
+    return Vehicle(parse_spec(architecture.to_spec()))
+
+
+def envelope_chart(vehicles: list[tuple[Architecture, Vehicle]]) -> dict:
+    """Motoring (positive) and regen (negative) motor torque limits over motor speed."""
+    traces = []
+    for arch, vehicle in vehicles:
+        for axle, unit in vehicle.units.items():
+            speed_radps = np.linspace(0.0, unit.max_speed_radps * 0.999, 120)
+            rpm = (speed_radps / RPM_TO_RADPS).round(0).tolist()
+            label = f"{arch.name} {axle} ({unit.name})"
+            traces.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "x": rpm,
+                    "y": np.round(unit.max_torque_nm(speed_radps), 2).tolist(),
+                    "name": f"{label} motoring",
+                }
+            )
+            traces.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "line": {"dash": "dash"},
+                    "x": rpm,
+                    "y": np.round(-unit.max_regen_torque_nm(speed_radps), 2).tolist(),
+                    "name": f"{label} regen",
+                }
+            )
+    return {
+        "id": "chart-envelopes",
+        "title": "Torque-speed envelopes of the drive units",
+        "traces": traces,
+        "layout": {
+            "xaxis": {"title": {"text": "motor speed (rpm)"}},
+            "yaxis": {"title": {"text": "motor torque (N·m)"}},
+        },
+    }
+
+
+def pedal_charts(vehicles: list[tuple[Architecture, Vehicle]]) -> list[dict]:
+    """The pedal map: request = pedal^n x available total axle torque at each speed."""
+    pedal = np.linspace(0.0, 1.0, 51)
+    fraction, torque = [], []
+    for arch, vehicle in vehicles:
+        exponent = vehicle.controller["pedal_exponent"]
+        fraction.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": pedal.round(3).tolist(),
+                "y": (pedal**exponent).round(4).tolist(),
+                "name": f"{arch.name} (n = {exponent:g})",
+            }
+        )
+        for speed_mph in PEDAL_SPEEDS_MPH:
+            wheel_radps = speed_mph * MPH_TO_MPS / vehicle.radius_m
+            available = 0.0
+            for unit in vehicle.units.values():
+                motor = unit.max_torque_nm(np.array([wheel_radps * unit.gear_ratio]))
+                available += float(unit.effective_axle_torque(motor)[0])
+            torque.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "x": pedal.round(3).tolist(),
+                    "y": (pedal**exponent * available).round(1).tolist(),
+                    "name": f"{arch.name} @ {speed_mph} mph",
+                }
+            )
+    pedal_axis = {"title": {"text": "pedal position (0-1)"}}
+    return [
+        {
+            "id": "chart-pedal",
+            "title": "Pedal map: share of the available torque requested",
+            "traces": fraction,
+            "layout": {"xaxis": pedal_axis, "yaxis": {"title": {"text": "request fraction"}}},
+        },
+        {
+            "id": "chart-pedal-torque",
+            "title": "Pedal map: total axle torque requested",
+            "traces": torque,
+            "layout": {"xaxis": pedal_axis, "yaxis": {"title": {"text": "axle torque (N·m)"}}},
+        },
+    ]
+
+
+def comparison(architectures: list[Architecture], cycle: str = "udds") -> dict:
+    """Everything the comparison page shows, for 2-5 architectures."""
+    table = runs_by_architecture(architectures)
+    strategies = strategy_table(table)
+    vehicles = [(arch, _vehicle(arch)) for arch in architectures]
+    charts = trace_charts(table, cycle)
+    energy = energy_chart(strategies)
+    if energy is not None:
+        charts.append(energy)
+    charts.append(envelope_chart(vehicles))
+    charts.extend(pedal_charts(vehicles))
+    return {
+        "architectures": architectures,
+        "spec_rows": spec_rows(architectures),
+        "figure_rows": figure_rows(table),
+        "strategy_table": strategies,
+        "strategy_columns": [
+            f"{cycle.upper()} regen {'on' if regen else 'off'}"
+            for cycle in STRATEGY_CYCLES
+            for regen in (True, False)
+        ],
+        "range_rows": range_rows(table),
+        "charts": charts,
+        "missing": missing_combinations(table),
+    }

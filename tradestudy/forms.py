@@ -1,0 +1,123 @@
+"""Forms of the trade-study pages; errors are reported on the field at fault."""
+
+from __future__ import annotations
+
+from django import forms
+from django.core.exceptions import ValidationError
+
+from simcore.spec import SCHEMA, STRATEGIES
+from tradestudy.choices import SimTest
+from tradestudy.comparison import TRACE_CYCLES
+from tradestudy.models import Architecture, Study
+
+STRATEGY_FORM_CHOICES = [(s, s) for s in STRATEGIES]
+REGEN_CHOICES = [("on", "regen on"), ("off", "regen off")]
+
+
+class CompareForm(forms.Form):
+    architectures = forms.ModelMultipleChoiceField(
+        queryset=Architecture.objects.order_by("name"),
+        widget=forms.CheckboxSelectMultiple,
+        help_text="choose 2 to 5",
+    )
+    cycle = forms.ChoiceField(
+        choices=[(c, c.upper()) for c in TRACE_CYCLES],
+        initial="udds",
+        required=False,
+        help_text="drive cycle of the speed, torque and SoC traces",
+    )
+
+    def clean_architectures(self):
+        chosen = self.cleaned_data["architectures"]
+        if not 2 <= len(chosen) <= 5:
+            raise ValidationError(f"choose 2 to 5 architectures (got {len(chosen)})")
+        return chosen
+
+    def clean_cycle(self):
+        return self.cleaned_data.get("cycle") or "udds"
+
+
+class ArchitectureForm(forms.ModelForm):
+    """A new architecture from library rows; the model's validation (simcore's parse_spec
+    included) reports on the field at fault."""
+
+    strategy = forms.ChoiceField(
+        choices=STRATEGY_FORM_CHOICES,
+        initial=SCHEMA["controller"].children["strategy"].default,
+        help_text="torque-distribution strategy",
+    )
+    regen = forms.BooleanField(required=False, initial=True, label="Regenerative braking")
+    tests = forms.MultipleChoiceField(
+        choices=SimTest.choices,
+        required=False,
+        widget=forms.CheckboxSelectMultiple,
+        label="Run these tests now",
+        help_text="submits a study for the new architecture",
+    )
+
+    class Meta:
+        model = Architecture
+        fields = ["name", "body", "battery", "front_drive_unit", "rear_drive_unit"]
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.fields["battery"].required = True
+        self.fields["front_drive_unit"].help_text = "optional; at least one drive unit"
+        self.fields["rear_drive_unit"].help_text = "optional; at least one drive unit"
+
+    def clean(self):
+        cleaned = super().clean()
+        if not cleaned.get("front_drive_unit") and not cleaned.get("rear_drive_unit"):
+            message = "choose a front or a rear drive unit (or both)"
+            self.add_error("front_drive_unit", message)
+            self.add_error("rear_drive_unit", message)
+        # The controller is not a form field; the model's clean validates the whole document.
+        self.instance.controller = {
+            "strategy": cleaned.get("strategy") or "FR",
+            "regen": bool(cleaned.get("regen")),
+        }
+        return cleaned
+
+    def _post_clean(self):
+        # Skip the model's own "needs a drive unit" check when clean() reported it already.
+        if self.has_error("front_drive_unit"):
+            return
+        super()._post_clean()
+
+
+class StudyForm(forms.ModelForm):
+    architectures = forms.ModelMultipleChoiceField(
+        queryset=Architecture.objects.order_by("name"), widget=forms.CheckboxSelectMultiple
+    )
+    tests = forms.MultipleChoiceField(choices=SimTest.choices, widget=forms.CheckboxSelectMultiple)
+    strategies = forms.MultipleChoiceField(
+        choices=STRATEGY_FORM_CHOICES,
+        required=False,
+        widget=forms.CheckboxSelectMultiple,
+        help_text="none: each spec's own strategy",
+    )
+    regen = forms.MultipleChoiceField(
+        choices=REGEN_CHOICES,
+        required=False,
+        widget=forms.CheckboxSelectMultiple,
+        help_text="none: each spec's own setting",
+    )
+
+    class Meta:
+        model = Study
+        fields = ["name", "description", "architectures"]
+        widgets = {"description": forms.Textarea(attrs={"rows": 2})}
+
+    def clean(self):
+        cleaned = super().clean()
+        self.instance.tests = list(cleaned.get("tests") or [])
+        self.instance.strategies = list(cleaned.get("strategies") or [])
+        order = [value for value, _ in REGEN_CHOICES]
+        self.instance.regen_options = [
+            value == "on" for value in order if value in (cleaned.get("regen") or [])
+        ]
+        return cleaned
+
+
+class RunMissingForm(forms.Form):
+    architectures = forms.ModelMultipleChoiceField(queryset=Architecture.objects.all())
