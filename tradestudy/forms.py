@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from django import forms
 from django.core.exceptions import ValidationError
+from django.forms.models import construct_instance
 
 from simcore.spec import SCHEMA, STRATEGIES
 from tradestudy.choices import SimTest
@@ -79,10 +80,13 @@ class ArchitectureForm(forms.ModelForm):
         return cleaned
 
     def _post_clean(self):
-        # Skip the model's own "needs a drive unit" check when clean() reported it already.
-        if self.has_error("front_drive_unit"):
+        if not self.has_error("front_drive_unit"):
+            super()._post_clean()
             return
-        super()._post_clean()
+        # clean() has reported the missing drive unit; the model's clean would say it again,
+        # so check only what else the row must satisfy (a unique name).
+        construct_instance(self, self.instance, self._meta.fields, self._meta.exclude)
+        self.validate_unique()
 
 
 class StudyForm(forms.ModelForm):

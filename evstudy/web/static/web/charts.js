@@ -40,7 +40,7 @@
     return fetched(spec).then(function (extra) {
       var traces = (spec.traces || []).concat(extra);
       var layout = Object.assign({ title: { text: spec.title }, margin: { t: 50, r: 20 },
-                                    legend: { orientation: "h", y: -0.2 } }, spec.layout || {});
+                                    legend: { orientation: "h", x: 0, y: -0.22, yanchor: "top" } }, spec.layout || {});
       return Plotly.newPlot(div, traces, layout, config);
     }).then(function () {
       div.setAttribute("data-rendered", "true");
