@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from django.core.exceptions import ValidationError as DjangoValidationError
 from django.db.models import ProtectedError
+from django.http import JsonResponse
+from django.views import defaults
 from rest_framework import exceptions, status
 from rest_framework.response import Response
 from rest_framework.views import exception_handler as drf_exception_handler
@@ -39,3 +41,11 @@ def exception_handler(exc, context):
     ):
         response.data = {"detail": str(exc.detail), "Authorization": [str(exc.detail)]}
     return response
+
+
+def not_found(request, exception=None):
+    """handler404: a URL under /api/ that matches no route answers JSON like the API's own 404s
+    (e.g. /api/v1/runs/not-a-uuid/); pages keep Django's page."""
+    if request.path.startswith("/api/"):
+        return JsonResponse({"detail": "Not found."}, status=404)
+    return defaults.page_not_found(request, exception)

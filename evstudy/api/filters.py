@@ -57,6 +57,9 @@ class Filter:
     description: str = ""
 
     def parse(self, raw: str) -> Any:
+        if "\x00" in raw:
+            # PostgreSQL cannot compare text with a NUL character in it.
+            raise ValueError("must not contain NUL characters")
         if self.choices and raw not in self.choices:
             raise ValueError(f"must be one of {', '.join(self.choices)}")
         return PARSERS[self.kind](raw)

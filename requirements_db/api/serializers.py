@@ -100,6 +100,16 @@ class VerificationSerializer(serializers.ModelSerializer):
     test_log = serializers.PrimaryKeyRelatedField(
         queryset=TestLog.objects.all(), required=False, allow_null=True
     )
+    # Blank for scenario evidence; declared because a read-only model field loses allow_blank
+    # and its schema would refuse "".
+    metric = serializers.ChoiceField(
+        choices=Verification._meta.get_field("metric").choices, allow_blank=True, read_only=True
+    )
+    comparator = serializers.ChoiceField(
+        choices=Verification._meta.get_field("comparator").choices,
+        allow_blank=True,
+        read_only=True,
+    )
     stale = serializers.SerializerMethodField()
     stale_reasons = serializers.SerializerMethodField()
 

@@ -205,7 +205,15 @@ class RunCreateSerializer(serializers.Serializer):
 
 
 class RunSerializer(serializers.ModelSerializer):
-    study = serializers.SlugRelatedField(slug_field="uuid", read_only=True)
+    # Declared: a read-only field built from the model loses allow_blank and its schema would
+    # refuse the blank strategy and the null study that runs outside a study have.
+    study = serializers.SlugRelatedField(slug_field="uuid", read_only=True, allow_null=True)
+    strategy = serializers.ChoiceField(
+        choices=list(STRATEGIES),
+        allow_blank=True,
+        read_only=True,
+        help_text="blank: the spec's own",
+    )
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
     links = serializers.SerializerMethodField()
 
