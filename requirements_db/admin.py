@@ -91,7 +91,7 @@ class TestCaseAdmin(HistoryMixin, admin.ModelAdmin):
             "Procedure",
             {"fields": ("required_signals", "procedure", "post_processing", "passing_criteria")},
         ),
-        ("Verdict", {"fields": ("test", "metric", "comparator", "threshold", "unit")}),
+        ("Verdict", {"fields": ("test", "scenario", "metric", "comparator", "threshold", "unit")}),
         ("History", {"fields": ("created_at", "updated_at", "change_history")}),
     )
 

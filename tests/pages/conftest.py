@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 from django.conf import settings as django_settings
 
+from tests.api.conftest import no_dispatch  # noqa: F401  (a fixture the page tests share)
 from tradestudy.runner import InProcessRunner
 
 CHROMIUM = shutil.which("chromium")
