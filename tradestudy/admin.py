@@ -8,7 +8,9 @@ from django.utils.html import format_html
 from tradestudy.models import (
     Architecture,
     Battery,
+    CalibrationJob,
     DriveCycle,
+    DriveLog,
     DriveUnit,
     IdempotencyKey,
     RiskCase,
@@ -17,9 +19,11 @@ from tradestudy.models import (
     Run,
     RunSeries,
     Study,
+    Sweep,
     TradeOffCriterion,
     TradeOffMatrix,
     TradeOffScore,
+    ValidationRun,
     VehicleBody,
 )
 from tradestudy.services import risk_summary, trade_off_summary
@@ -148,7 +152,18 @@ class RunSeriesAdmin(admin.ModelAdmin):
 class IdempotencyKeyAdmin(admin.ModelAdmin):
     list_display = ("key", "user", "endpoint", "run", "study", "created_at")
     search_fields = ("key", "user__username")
-    readonly_fields = ("user", "key", "endpoint", "fingerprint", "run", "study", "created_at")
+    readonly_fields = (
+        "user",
+        "key",
+        "endpoint",
+        "fingerprint",
+        "run",
+        "study",
+        "sweep",
+        "validation",
+        "calibration",
+        "created_at",
+    )
 
     def has_add_permission(self, request):
         return False
@@ -240,3 +255,61 @@ class TradeOffCriterionAdmin(admin.ModelAdmin):
 class TradeOffScoreAdmin(admin.ModelAdmin):
     list_display = ("criterion", "architecture", "value")
     list_filter = ("criterion__matrix",)
+
+
+JOB_FIELDS = (
+    "id",
+    "status",
+    "progress",
+    "error",
+    "created_at",
+    "started_at",
+    "finished_at",
+    "wall_time_s",
+    "attempts",
+    "claim_token",
+    "claimed_at",
+    "worker",
+    "simcore_version",
+)
+
+
+@admin.register(DriveLog)
+class DriveLogAdmin(admin.ModelAdmin):
+    list_display = ("name", "architecture", "samples", "duration_s", "created_at")
+    search_fields = ("name",)
+    exclude = ("data",)
+    readonly_fields = ("samples", "duration_s", "signals", "names", "file_name", "created_at")
+
+
+@admin.register(ValidationRun)
+class ValidationRunAdmin(admin.ModelAdmin):
+    list_display = ("id", "architecture", "log", "status", "progress", "created_at")
+    list_filter = ("status",)
+    exclude = ("overlays",)
+    readonly_fields = (*JOB_FIELDS, "results", "overlay_names")
+    list_select_related = ("architecture", "log")
+
+
+@admin.register(CalibrationJob)
+class CalibrationJobAdmin(admin.ModelAdmin):
+    list_display = ("id", "architecture", "status", "calibrated_architecture", "created_at")
+    list_filter = ("status",)
+    readonly_fields = (*JOB_FIELDS, "results", "calibrated_architecture")
+    list_select_related = ("architecture", "calibrated_architecture")
+
+
+@admin.register(Sweep)
+class SweepAdmin(admin.ModelAdmin):
+    list_display = ("name", "architecture", "status", "progress", "points", "created_at")
+    list_filter = ("status",)
+    readonly_fields = (
+        "uuid",
+        "status",
+        "progress",
+        "points",
+        "submitted_at",
+        "started_at",
+        "finished_at",
+        "simcore_version",
+    )

@@ -24,7 +24,12 @@ Claim protocol (every step a conditional UPDATE, so two processes never both win
   re-dispatches QUEUED rows left by a stopped process): ``manage.py recover_runs`` and the
   in-process runner's start call it.
 
-A study's status and progress follow from its runs (refresh_study, after each run finishes).
+A study's status and progress follow from its runs (refresh_study, after each run finishes),
+and so do a sweep's (tradestudy.sweeps.refresh_sweep).
+
+The same protocol carries the other job kinds (job_kinds): a validation run and a
+calibration (tradestudy.analysis) are claimed, taken over and recovered by the same functions,
+given their model; only what a claim executes differs.
 """
 
 from __future__ import annotations
@@ -41,7 +46,7 @@ from typing import Any
 
 import numpy as np
 from django.conf import settings
-from django.db import transaction
+from django.db import close_old_connections, connection, transaction
 from django.db.models import Count, F, Max, Min, Q
 from django.utils import timezone
 
@@ -49,7 +54,14 @@ import simcore
 from simcore import procedures
 from simcore.spec import parse_spec
 from tradestudy.choices import RunStatus
-from tradestudy.models import Architecture, Run, RunSeries, Study
+from tradestudy.models import (
+    Architecture,
+    CalibrationJob,
+    Run,
+    RunSeries,
+    Study,
+    ValidationRun,
+)
 
 FINISHED = (RunStatus.SUCCEEDED, RunStatus.FAILED)
 
@@ -141,23 +153,53 @@ def submit_study(
     return runs
 
 
-def dispatch(run_ids: Sequence[Any]) -> None:
-    """Hand run ids to the Celery workers (with REDIS_URL) or to the in-process runner."""
+def dispatch(run_ids: Sequence[Any], kind: str = "run") -> None:
+    """Hand job ids of one kind (job_kinds) to the Celery workers (with REDIS_URL) or to the
+    in-process runner."""
     if not run_ids:
         return
     if settings.REDIS_URL:
         from celery import group
 
-        from tradestudy.tasks import run_simulation
+        from tradestudy.tasks import run_job, run_simulation
 
-        if len(run_ids) == 1:
-            run_simulation.delay(str(run_ids[0]))
+        if kind == "run":
+            signatures = [run_simulation.s(str(run_id)) for run_id in run_ids]
         else:
-            group(run_simulation.s(str(run_id)) for run_id in run_ids).apply_async()
+            signatures = [run_job.s(kind, str(job_id)) for job_id in run_ids]
+        if len(signatures) == 1:
+            signatures[0].delay()
+        else:
+            group(signatures).apply_async()
     else:
         from tradestudy.runner import runner
 
-        runner.submit(run_ids)
+        runner.submit(run_ids, kind)
+
+
+def job_kinds() -> dict[str, tuple[type, Callable[[Claim], bool]]]:
+    """Job kind -> (its model, what executes a claim of it)."""
+    from tradestudy import analysis
+
+    return {
+        "run": (Run, execute_claim),
+        "validation": (ValidationRun, analysis.execute_validation),
+        "calibration": (CalibrationJob, analysis.execute_calibration),
+    }
+
+
+def _parent_fields(model: type) -> tuple[str, ...]:
+    # The rows whose status follows a run's: its study and its sweep.
+    return ("study_id", "sweep_id") if model is Run else ()
+
+
+def refresh_parents(row: dict) -> None:
+    """Refresh the study and the sweep a finished run belongs to (if any)."""
+    refresh_study(row.get("study_id"))
+    if row.get("sweep_id") is not None:
+        from tradestudy.sweeps import refresh_sweep
+
+        refresh_sweep(row["sweep_id"])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -222,10 +264,11 @@ def _lost_message(row: dict) -> str:
     )
 
 
-def claim_run(run_id: Any) -> ClaimOutcome:
-    """Claim a queued run, or take over a stale claim (see the module docstring)."""
+def claim_run(run_id: Any, model: type = Run) -> ClaimOutcome:
+    """Claim a queued job (a run by default), or take over a stale claim (see the module
+    docstring)."""
     token, now, me = uuid.uuid4(), timezone.now(), worker_id()
-    claimed = Run.objects.filter(id=run_id, status=RunStatus.QUEUED).update(
+    claimed = model.objects.filter(id=run_id, status=RunStatus.QUEUED).update(
         status=RunStatus.RUNNING,
         attempts=F("attempts") + 1,
         claim_token=token,
@@ -236,10 +279,10 @@ def claim_run(run_id: Any) -> ClaimOutcome:
         error="",
     )
     if claimed:
-        return ClaimOutcome(Claim(run_id, token, _attempts(run_id)))
+        return ClaimOutcome(Claim(run_id, token, _attempts(run_id, model)))
     row = (
-        Run.objects.filter(id=run_id)
-        .values("status", "claim_token", "claimed_at", "worker", "attempts", "study_id")
+        model.objects.filter(id=run_id)
+        .values("status", "claim_token", "claimed_at", "worker", "attempts", *_parent_fields(model))
         .first()
     )
     if row is None:
@@ -250,10 +293,10 @@ def claim_run(run_id: Any) -> ClaimOutcome:
         due = row["claimed_at"] + timedelta(seconds=settings.SIMULATION_TIME_LIMIT_S)
         wait = (due + claim_grace() - now).total_seconds()
         return ClaimOutcome(retry_after_s=max(1.0, wait), reason="claimed by a live attempt")
-    held = Run.objects.filter(id=run_id, status=RunStatus.RUNNING, claim_token=row["claim_token"])
+    held = model.objects.filter(id=run_id, status=RunStatus.RUNNING, claim_token=row["claim_token"])
     if row["attempts"] >= settings.SIMULATION_MAX_ATTEMPTS:
         if held.update(status=RunStatus.FAILED, error=_lost_message(row), finished_at=now):
-            refresh_study(row["study_id"])
+            refresh_parents(row)
         return ClaimOutcome(reason="too many lost attempts")
     taken = held.update(
         attempts=F("attempts") + 1,
@@ -265,11 +308,11 @@ def claim_run(run_id: Any) -> ClaimOutcome:
     )
     if not taken:  # another delivery took it over first
         return ClaimOutcome(reason="taken over by another attempt")
-    return ClaimOutcome(Claim(run_id, token, _attempts(run_id)))
+    return ClaimOutcome(Claim(run_id, token, _attempts(run_id, model)))
 
 
-def _attempts(run_id: Any) -> int:
-    return Run.objects.filter(id=run_id).values_list("attempts", flat=True).first() or 0
+def _attempts(run_id: Any, model: type = Run) -> int:
+    return model.objects.filter(id=run_id).values_list("attempts", flat=True).first() or 0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -345,8 +388,18 @@ def simulate(
     return json_safe({**figures, "range": ranged}), series
 
 
-def report_progress(claim: Claim, percent: int) -> None:
-    Run.objects.filter(id=claim.run_id, claim_token=claim.token).update(progress=percent)
+def reconnect_if_dropped() -> None:
+    """Check the database connection before a write that follows a simulation, and reconnect
+    if it was dropped meanwhile (a server restart, a failover, an idle timeout): what Django
+    does at the start of a request (CONN_HEALTH_CHECKS). Not inside a transaction, whose
+    connection must be kept."""
+    if not connection.in_atomic_block:
+        close_old_connections()
+
+
+def report_progress(claim: Claim, percent: int, model: type = Run) -> None:
+    reconnect_if_dropped()
+    model.objects.filter(id=claim.run_id, claim_token=claim.token).update(progress=percent)
 
 
 def execute_claim(claim: Claim) -> bool:
@@ -381,12 +434,13 @@ def finish(
     error: str = "",
 ) -> bool:
     """Store the outcome of the attempt holding ``claim``, all or nothing."""
+    reconnect_if_dropped()
     now = timezone.now()
     with transaction.atomic():
         row = (
             Run.objects.select_for_update()
             .filter(id=claim.run_id, claim_token=claim.token, status=RunStatus.RUNNING)
-            .values("started_at", "study_id")
+            .values("started_at", "study_id", "sweep_id")
             .first()
         )
         if row is None:
@@ -414,7 +468,7 @@ def finish(
             finished_at=now,
             wall_time_s=(now - started).total_seconds(),
         )
-    refresh_study(row["study_id"])
+    refresh_parents(row)
     return True
 
 
@@ -429,11 +483,12 @@ def execute_run(run_id: Any) -> Run:
     return Run.objects.get(id=run_id)
 
 
-def process(run_id: Any) -> ClaimOutcome:
-    """One delivery of a run id (what a task and the in-process runner do)."""
-    outcome = claim_run(run_id)
+def process(run_id: Any, kind: str = "run") -> ClaimOutcome:
+    """One delivery of a job id (what a task and the in-process runner do)."""
+    model, execute = job_kinds()[kind]
+    outcome = claim_run(run_id, model)
     if outcome.claim is not None:
-        execute_claim(outcome.claim)
+        execute(outcome.claim)
     return outcome
 
 
@@ -481,38 +536,49 @@ def refresh_study(study_id: int | None) -> None:
 
 
 def recover_runs(*, requeue_queued: bool = False) -> dict[str, list]:
-    """Re-dispatch runs whose attempt was lost, fail those out of attempts.
+    """Re-dispatch jobs (runs, validations, calibrations) whose attempt was lost, fail those out
+    of attempts.
 
-    A RUNNING run whose claim is stale (see claim_run) goes back to QUEUED, or to FAILED after
+    A RUNNING job whose claim is stale (see claim_run) goes back to QUEUED, or to FAILED after
     SIMULATION_MAX_ATTEMPTS; with ``requeue_queued`` (the in-process runner, whose queue dies
-    with its process) QUEUED runs are dispatched again too. Dispatching a run twice is
+    with its process) QUEUED jobs are dispatched again too. Dispatching a job twice is
     harmless: only one delivery can claim it.
     """
+    found: dict[str, list] = {"requeued": [], "failed": [], "dispatched": []}
+    for kind, (model, _) in job_kinds().items():
+        for key, ids in _recover(kind, model, requeue_queued).items():
+            found[key].extend(ids)
+    return found
+
+
+def _recover(kind: str, model: type, requeue_queued: bool) -> dict[str, list]:
     now = timezone.now()
     requeued, failed = [], []
-    rows = Run.objects.filter(status=RunStatus.RUNNING).values(
-        "id", "claim_token", "claimed_at", "worker", "attempts", "study_id"
+    rows = model.objects.filter(status=RunStatus.RUNNING).values(
+        "id", "claim_token", "claimed_at", "worker", "attempts", *_parent_fields(model)
     )
     for row in rows:
         if not _claim_is_stale(row, now):
             continue
-        held = Run.objects.filter(
+        held = model.objects.filter(
             id=row["id"], status=RunStatus.RUNNING, claim_token=row["claim_token"]
         )
         if row["attempts"] >= settings.SIMULATION_MAX_ATTEMPTS:
             if held.update(status=RunStatus.FAILED, error=_lost_message(row), finished_at=now):
                 failed.append(row["id"])
-                refresh_study(row["study_id"])
+                refresh_parents(row)
         elif held.update(status=RunStatus.QUEUED, claim_token=None, worker="", progress=0):
             requeued.append(row["id"])
     queued = requeued
     if requeue_queued:
         queued = list(
-            Run.objects.filter(status=RunStatus.QUEUED)
+            model.objects.filter(status=RunStatus.QUEUED)
             .order_by("created_at")
             .values_list("id", flat=True)
         )
-    dispatch(queued)
+    if queued:
+        # a run keeps the one-argument call (its kind is the default)
+        dispatch(*((queued,) if kind == "run" else (queued, kind)))
     return {"requeued": requeued, "failed": failed, "dispatched": queued}
 
 

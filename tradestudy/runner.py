@@ -1,5 +1,5 @@
-"""The in-process job runner: without REDIS_URL, runs are simulated by a daemon thread of the
-process that submitted them.
+"""The in-process job runner: without REDIS_URL, jobs (runs, validations, calibrations) are
+executed by a daemon thread of the process that submitted them.
 
 It calls the same job function as the Celery task (tradestudy.jobs.process), so the claim,
 the progress and the stored results are the same; only the transport differs. The queue lives
@@ -22,7 +22,7 @@ logger = logging.getLogger(__name__)
 
 
 class InProcessRunner:
-    """A FIFO of run ids and one daemon thread that processes them in order."""
+    """A FIFO of (job kind, id) and one daemon thread that processes them in order."""
 
     def __init__(self) -> None:
         self._queue: queue.Queue[Any] = queue.Queue()
@@ -30,9 +30,9 @@ class InProcessRunner:
         self._thread: threading.Thread | None = None
         self._recovered = False
 
-    def submit(self, run_ids: Iterable[Any]) -> None:
+    def submit(self, run_ids: Iterable[Any], kind: str = "run") -> None:
         for run_id in run_ids:
-            self._queue.put(run_id)
+            self._queue.put((kind, run_id))
         self._ensure_started()
 
     def _ensure_started(self) -> None:
@@ -54,15 +54,17 @@ class InProcessRunner:
             finally:
                 connections.close_all()
         while True:
-            run_id = self._queue.get()
+            kind, run_id = self._queue.get()
             try:
-                outcome = jobs.process(run_id)
+                outcome = jobs.process(run_id, kind)
                 if outcome.retry_after_s is not None:
-                    timer = threading.Timer(outcome.retry_after_s, self.submit, args=([run_id],))
+                    timer = threading.Timer(
+                        outcome.retry_after_s, self.submit, args=([run_id], kind)
+                    )
                     timer.daemon = True
                     timer.start()
             except Exception:
-                logger.exception("run %s could not be processed", run_id)
+                logger.exception("%s %s could not be processed", kind, run_id)
             finally:
                 if self._queue.empty():
                     # Idle: give the connection back rather than hold it open for nothing.

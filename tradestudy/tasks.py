@@ -1,4 +1,4 @@
-"""Celery tasks: thin wrappers that take a run id and call tradestudy.jobs.
+"""Celery tasks: thin wrappers that take a job id and call tradestudy.jobs.
 
 They go to the ``simulations`` queue (CELERY_TASK_ROUTES). Acknowledged late and rejected when
 the worker process is lost, so a killed worker's run is delivered again; jobs.claim_run decides
@@ -29,6 +29,21 @@ def run_simulation(self, run_id: str) -> None:
         # The run is held by an attempt that may still be alive: look again when its claim
         # would be stale (at most a minute ahead, so the delayed message is never held past
         # the broker's visibility timeout). Ends: a claim is stale by the time limit.
+        raise self.retry(countdown=min(outcome.retry_after_s, RETRY_CAP_S))
+
+
+@shared_task(
+    bind=True,
+    name="tradestudy.tasks.run_job",
+    acks_late=True,
+    reject_on_worker_lost=True,
+    max_retries=None,
+)
+def run_job(self, kind: str, job_id: str) -> None:
+    """A validation or calibration job (jobs.job_kinds): the same claim, execute and retry as
+    run_simulation."""
+    outcome = jobs.process(job_id, kind)
+    if outcome.retry_after_s is not None:
         raise self.retry(countdown=min(outcome.retry_after_s, RETRY_CAP_S))
 
 

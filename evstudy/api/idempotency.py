@@ -1,4 +1,5 @@
-"""Idempotency-Key handling for job submissions (POST /runs/, POST /studies/).
+"""Idempotency-Key handling for job submissions (POST /runs/, /studies/, /sweeps/,
+/validations/, /calibrations/).
 
 The same key from the same user returns the job the first request created (202, same
 Location, header ``Idempotent-Replayed: true``); the same key with a different body is refused
@@ -22,6 +23,14 @@ from tradestudy.models import IdempotencyKey
 
 HEADER = "Idempotency-Key"
 MAX_LENGTH = 255
+# endpoint -> the IdempotencyKey field holding the job it created
+JOB_FIELDS = {
+    "runs": "run",
+    "studies": "study",
+    "sweeps": "sweep",
+    "validations": "validation",
+    "calibrations": "calibration",
+}
 
 
 class KeyReused(exceptions.APIException):
@@ -37,7 +46,7 @@ def fingerprint(data: Any) -> str:
 def _replay(record: IdempotencyKey, endpoint: str, digest: str):
     if record.endpoint != endpoint or record.fingerprint != digest:
         raise KeyReused()
-    return record.run if endpoint == "runs" else record.study
+    return getattr(record, JOB_FIELDS[endpoint])
 
 
 def submit_once(
@@ -72,6 +81,6 @@ def submit_once(
             response["Idempotent-Replayed"] = "true"
             return response
         job = submit()
-        setattr(record, "run" if endpoint == "runs" else "study", job)
-        record.save(update_fields=["run" if endpoint == "runs" else "study"])
+        setattr(record, JOB_FIELDS[endpoint], job)
+        record.save(update_fields=[JOB_FIELDS[endpoint]])
         return respond(job)

@@ -59,7 +59,7 @@ def architecture(db):
 def no_dispatch(monkeypatch):
     """Jobs are created but not run; returns the ids that would have been dispatched."""
     sent: list = []
-    monkeypatch.setattr(jobs, "dispatch", lambda ids: sent.extend(ids))
+    monkeypatch.setattr(jobs, "dispatch", lambda ids, kind="run": sent.extend(ids))
     # The test's transaction is rolled back, never committed: hand over at once instead.
     monkeypatch.setattr(
         jobs.transaction, "on_commit", lambda func, using=None, robust=False: func()

@@ -1,5 +1,6 @@
 """Models of the tradestudy app, one module per concern."""
 
+from .analysis import CalibrationJob, DriveLog, ValidationRun
 from .architecture import Architecture
 from .library import Battery, DriveCycle, DriveUnit, VehicleBody
 from .risk import (
@@ -11,11 +12,14 @@ from .risk import (
     TradeOffScore,
 )
 from .studies import IdempotencyKey, Run, RunSeries, Study
+from .sweeps import Sweep
 
 __all__ = [
     "Architecture",
     "Battery",
+    "CalibrationJob",
     "DriveCycle",
+    "DriveLog",
     "DriveUnit",
     "IdempotencyKey",
     "RiskCase",
@@ -24,8 +28,10 @@ __all__ = [
     "Run",
     "RunSeries",
     "Study",
+    "Sweep",
     "TradeOffCriterion",
     "TradeOffMatrix",
     "TradeOffScore",
+    "ValidationRun",
     "VehicleBody",
 ]

@@ -61,6 +61,15 @@ class Architecture(models.Model):
     )
     notes = notes_field()
     extra = extra_field()
+    # A calibration saves its fit as a new architecture; the original is never overwritten.
+    derived_from = models.ForeignKey(
+        "self",
+        on_delete=models.SET_NULL,
+        null=True,
+        blank=True,
+        related_name="derived_versions",
+        help_text="the architecture this one is a calibrated version of",
+    )
     created_at = models.DateTimeField(auto_now_add=True)
     updated_at = models.DateTimeField(auto_now=True)
 

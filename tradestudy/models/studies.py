@@ -99,6 +99,15 @@ class Run(models.Model):
     study = models.ForeignKey(
         Study, on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
     )
+    sweep = models.ForeignKey(
+        "tradestudy.Sweep", on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
+    )
+    point_index = models.PositiveIntegerField(
+        null=True, blank=True, help_text="the sweep point this run is part of"
+    )
+    point_values = models.JSONField(
+        null=True, blank=True, help_text="the swept parameters' values at this point"
+    )
     architecture = models.ForeignKey(Architecture, on_delete=models.PROTECT, related_name="runs")
     test = models.CharField(max_length=20, choices=SimTest)
     strategy = models.CharField(
@@ -187,10 +196,15 @@ class RunSeries(models.Model):
         np.savez_compressed(buffer, **typed)
         return buffer.getvalue()
 
+    @staticmethod
+    def unpack(data: bytes, names: list[str]) -> dict[str, np.ndarray]:
+        """The arrays of a :meth:`pack` archive, in ``names`` order."""
+        with np.load(io.BytesIO(bytes(data)), allow_pickle=False) as archive:
+            return {name: archive[name] for name in names}
+
     def arrays(self) -> dict[str, np.ndarray]:
         """The stored series by name, in storage order."""
-        with np.load(io.BytesIO(bytes(self.data)), allow_pickle=False) as archive:
-            return {name: archive[name] for name in self.names}
+        return self.unpack(self.data, self.names)
 
 
 class IdempotencyKey(models.Model):
@@ -203,11 +217,30 @@ class IdempotencyKey(models.Model):
 
     user = models.ForeignKey(settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="+")
     key = models.CharField(max_length=255)
-    endpoint = models.CharField(max_length=50, help_text="runs or studies")
+    endpoint = models.CharField(
+        max_length=50, help_text="runs, studies, sweeps, validations or calibrations"
+    )
     fingerprint = models.CharField(max_length=64, help_text="SHA-256 of the request body")
     run = models.ForeignKey(Run, on_delete=models.CASCADE, null=True, blank=True, related_name="+")
     study = models.ForeignKey(
         Study, on_delete=models.CASCADE, null=True, blank=True, related_name="+"
+    )
+    sweep = models.ForeignKey(
+        "tradestudy.Sweep", on_delete=models.CASCADE, null=True, blank=True, related_name="+"
+    )
+    validation = models.ForeignKey(
+        "tradestudy.ValidationRun",
+        on_delete=models.CASCADE,
+        null=True,
+        blank=True,
+        related_name="+",
+    )
+    calibration = models.ForeignKey(
+        "tradestudy.CalibrationJob",
+        on_delete=models.CASCADE,
+        null=True,
+        blank=True,
+        related_name="+",
     )
     created_at = models.DateTimeField(auto_now_add=True)
 

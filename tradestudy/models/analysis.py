@@ -1,0 +1,203 @@
+"""Model validation and calibration against logged data: the uploaded logs and the two jobs.
+
+A logged drive is kept as one compressed npz (time in float64, the rest in float32, as run
+series are), which holds what the logger measured at a fraction of the CSV's size. Both jobs go
+through the claim protocol of tradestudy.jobs like runs do (status, progress, claim token,
+attempts) and freeze the architecture's spec when they are queued.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+import numpy as np
+from django.conf import settings
+from django.db import models
+
+from simcore.logdata import LoggedDrive
+from tradestudy.choices import STRATEGY_CHOICES, RunStatus
+
+from .architecture import Architecture
+from .studies import PROGRESS_VALIDATORS, RunSeries
+
+
+class DriveLog(models.Model):
+    """A logged drive (speed trace and powertrain signals) uploaded as CSV."""
+
+    name = models.CharField(max_length=200)
+    description = models.TextField(blank=True)
+    architecture = models.ForeignKey(
+        Architecture,
+        on_delete=models.SET_NULL,
+        null=True,
+        blank=True,
+        related_name="drive_logs",
+        help_text="the vehicle the drive was logged on, if it is one of the architectures",
+    )
+    file_name = models.CharField(max_length=255, blank=True)
+    samples = models.PositiveIntegerField()
+    duration_s = models.FloatField()
+    signals = models.JSONField(
+        default=list, blank=True, help_text='the logged signals, e.g. ["battery_current_a"]'
+    )
+    names = models.JSONField(help_text="array names in storage order")
+    data = models.BinaryField(help_text="numpy savez_compressed archive")
+    uploaded_by = models.ForeignKey(
+        settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
+    )
+    created_at = models.DateTimeField(auto_now_add=True)
+
+    class Meta:
+        ordering = ["-created_at", "name"]
+
+    def __str__(self) -> str:
+        return self.name
+
+    @classmethod
+    def from_logged_drive(cls, log: LoggedDrive, **fields) -> DriveLog:
+        """An unsaved row holding ``log``."""
+        arrays = {"time_s": log.time_s, "speed_mps": log.speed_mps, "grade": log.grade}
+        arrays.update(log.signals)
+        return cls(
+            name=fields.pop("name", log.name),
+            samples=int(log.time_s.size),
+            duration_s=log.duration_s,
+            signals=list(log.signals),
+            names=list(arrays),
+            data=RunSeries.pack(arrays),
+            **fields,
+        )
+
+    def logged_drive(self) -> LoggedDrive:
+        """The stored drive as simcore reads it (every array in float64)."""
+        arrays = {
+            k: np.asarray(v, np.float64) for k, v in RunSeries.unpack(self.data, self.names).items()
+        }
+        return LoggedDrive(
+            name=self.name,
+            time_s=arrays["time_s"],
+            speed_mps=arrays["speed_mps"],
+            grade=arrays["grade"],
+            signals={name: arrays[name] for name in self.signals},
+        )
+
+
+class AnalysisJob(models.Model):
+    """What a validation and a calibration job share: the job state and the claim protocol's
+    fields (see tradestudy.jobs), the spec frozen at submission and the controller overrides."""
+
+    id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
+    strategy = models.CharField(
+        max_length=10, choices=STRATEGY_CHOICES, blank=True, help_text="blank: the spec's own"
+    )
+    regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
+    status = models.CharField(
+        max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
+    )
+    progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
+    error = models.TextField(blank=True)
+    spec = models.JSONField(help_text="the architecture's vehicle-spec/1 document when queued")
+    simcore_version = models.CharField(max_length=50, blank=True)
+    created_at = models.DateTimeField(auto_now_add=True)
+    started_at = models.DateTimeField(null=True, blank=True)
+    finished_at = models.DateTimeField(null=True, blank=True)
+    wall_time_s = models.FloatField(null=True, blank=True)
+    attempts = models.PositiveSmallIntegerField(default=0, help_text="claims so far")
+    claim_token = models.UUIDField(null=True, blank=True, editable=False)
+    claimed_at = models.DateTimeField(null=True, blank=True)
+    worker = models.CharField(max_length=200, blank=True)
+    created_by = models.ForeignKey(
+        settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
+    )
+
+    class Meta:
+        abstract = True
+        ordering = ["-created_at"]
+
+    @property
+    def is_finished(self) -> bool:
+        return self.status in (RunStatus.SUCCEEDED, RunStatus.FAILED)
+
+
+class ValidationRun(AnalysisJob):
+    """The architecture run on a logged drive's speed trace, compared signal by signal.
+
+    ``results`` is simcore.validation's ValidationResult.to_dict without the overlays; the
+    overlays (time, and each signal logged and simulated) are one npz in ``overlays``.
+    """
+
+    architecture = models.ForeignKey(
+        Architecture, on_delete=models.PROTECT, related_name="validations"
+    )
+    log = models.ForeignKey(DriveLog, on_delete=models.PROTECT, related_name="validations")
+    resample_s = models.FloatField(
+        null=True, blank=True, help_text="run on a uniform step of this many s; blank: the log's"
+    )
+    results = models.JSONField(null=True, blank=True, help_text="NCCP and r per signal, ...")
+    overlay_names = models.JSONField(null=True, blank=True)
+    overlays = models.BinaryField(null=True, blank=True, help_text="numpy savez_compressed")
+
+    class Meta(AnalysisJob.Meta):
+        constraints = [
+            models.CheckConstraint(
+                condition=models.Q(progress__gte=0, progress__lte=100),
+                name="validation_progress_0_100",
+            )
+        ]
+
+    def __str__(self) -> str:
+        return f"{self.architecture} on {self.log} ({self.status})"
+
+    @property
+    def figures(self) -> dict:
+        return (self.results or {}).get("figures") or {}
+
+    def overlay_arrays(self) -> dict[str, np.ndarray]:
+        """``time_s`` and ``<signal>.logged`` / ``<signal>.simulated`` per signal."""
+        if self.overlays is None or not self.overlay_names:
+            return {}
+        return RunSeries.unpack(self.overlays, self.overlay_names)
+
+
+class CalibrationJob(AnalysisJob):
+    """A fit of whitelisted spec parameters to logged drives or measured cycle results.
+
+    ``targets`` are as submitted, logs by DriveLog id (``{"log": 3, "signals": [...], "sigma":
+    {...}}``) or measured results (``{"test": "udds", "metric": "energy_kwh_per_100mi",
+    "value": 23.1}``). On success the fitted document is saved as a new architecture
+    (``calibrated_architecture``, whose ``derived_from`` is ``architecture``).
+    """
+
+    architecture = models.ForeignKey(
+        Architecture, on_delete=models.PROTECT, related_name="calibrations"
+    )
+    parameters = models.JSONField(help_text="dotted spec paths, e.g. body.drag_coefficient")
+    targets = models.JSONField(help_text="logged drives by id, or measured cycle results")
+    bounds = models.JSONField(null=True, blank=True, help_text="path -> [lower, upper]")
+    max_nfev = models.PositiveSmallIntegerField(default=60, help_text="most residual evaluations")
+    name = models.CharField(
+        max_length=200,
+        blank=True,
+        help_text="of the new architecture; blank: '<name> (calibrated <date>)'",
+    )
+    results = models.JSONField(
+        null=True, blank=True, help_text="fitted values, sigma, correlation, fit before/after"
+    )
+    calibrated_architecture = models.ForeignKey(
+        Architecture,
+        on_delete=models.SET_NULL,
+        null=True,
+        blank=True,
+        related_name="calibrated_by",
+    )
+
+    class Meta(AnalysisJob.Meta):
+        constraints = [
+            models.CheckConstraint(
+                condition=models.Q(progress__gte=0, progress__lte=100),
+                name="calibration_progress_0_100",
+            )
+        ]
+
+    def __str__(self) -> str:
+        return f"calibration of {self.architecture} ({self.status})"
