@@ -164,6 +164,20 @@ class ArchitectureSerializer(serializers.ModelSerializer):
         }
 
 
+class FastsimImportSerializer(serializers.Serializer):
+    yaml = serializers.CharField(
+        trim_whitespace=False, help_text="a FASTSim 3 vehicle file (YAML), e.g. FASTSim's Bolt EV"
+    )
+    name = serializers.CharField(
+        max_length=200, required=False, help_text="the architecture's name; default FASTSim's"
+    )
+
+
+class FastsimUploadSerializer(FastsimImportSerializer):
+    yaml = serializers.CharField(required=False, trim_whitespace=False)
+    file = serializers.FileField(required=False, help_text="the FASTSim 3 vehicle YAML file")
+
+
 # ---------------------------------------------------------------------------------------------
 # Runs
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import uuid
 
+from django.db import transaction
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import OpenApiParameter, OpenApiResponse, extend_schema
 from rest_framework import mixins, parsers, status, viewsets
@@ -18,7 +19,8 @@ from evstudy.api.idempotency import HEADER as IDEMPOTENCY_HEADER
 from evstudy.api.idempotency import submit_once
 from evstudy.api.permissions import DeleteOwnOrStaff
 from evstudy.api.renderers import CSVRenderer
-from simcore.errors import CycleError, SpecError
+from simcore.errors import CycleError, SimcoreInputError, SpecError
+from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.spec import STRATEGIES
 from tradestudy import jobs
 from tradestudy.choices import CycleSource, RunStatus, SimTest
@@ -185,6 +187,51 @@ class ArchitectureViewSet(
             headers={"Location": location},
         )
 
+    @extend_schema(
+        request={
+            "application/json": s.FastsimImportSerializer,
+            "multipart/form-data": s.FastsimUploadSerializer,
+        },
+        responses={201: s.ArchitectureSerializer},
+    )
+    @action(
+        detail=False,
+        methods=["post"],
+        url_path="import-fastsim",
+        parser_classes=[parsers.JSONParser, parsers.MultiPartParser],
+    )
+    def import_fastsim(self, request):
+        """Create an architecture from a FASTSim 3 vehicle file (YAML text, or a multipart
+        file); the mapping is docs/fastsim-import.md. 201 with the new architecture's URL."""
+        serializer = s.FastsimUploadSerializer(data=request.data)
+        serializer.is_valid(raise_exception=True)
+        data = serializer.validated_data
+        upload = data.get("file")
+        if (upload is None) == (data.get("yaml") is None):
+            raise ValidationError({"yaml": ["give the YAML as yaml (text) or file, one of them"]})
+        field = "file" if upload is not None else "yaml"
+        if upload is not None:
+            try:
+                text = upload.read().decode("utf-8-sig")
+            except UnicodeDecodeError:
+                raise ValidationError({"file": ["must be UTF-8 text"]}) from None
+        else:
+            text = data["yaml"]
+        try:
+            document = parse_fastsim_yaml(text, source=getattr(upload, "name", "") or "")
+        except SimcoreInputError as exc:
+            raise ValidationError({field: [str(exc)]}) from None
+        if data.get("name"):
+            document["name"] = data["name"]
+        with transaction.atomic():
+            architecture = self._from_document(document)
+        location = s.api_path("architecture-detail", architecture.pk)
+        return Response(
+            self.get_serializer(architecture).data,
+            status=status.HTTP_201_CREATED,
+            headers={"Location": location},
+        )
+
     @extend_schema(methods=["GET"], responses={200: OpenApiResponse(SPEC_DOCUMENT, "the document")})
     @extend_schema(
         methods=["PUT"], request={"application/json": SPEC_DOCUMENT}, responses={200: SPEC_DOCUMENT}
@@ -225,6 +272,7 @@ class RunViewSet(
         "strategy": Filter("strategy", choices=("", *STRATEGIES)),
         "architecture": Filter("architecture_id", int),
         "study": Filter("study__uuid", uuid.UUID, description="the study's id"),
+        "sweep": Filter("sweep__uuid", uuid.UUID, description="the sweep's id"),
     }
 
     def get_serializer_class(self):
