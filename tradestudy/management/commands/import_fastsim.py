@@ -1,0 +1,37 @@
+"""``manage.py import_fastsim FILE.yaml [--name NAME]``: a FASTSim 3 vehicle as an architecture
+(the mapping is docs/fastsim-import.md)."""
+
+from pathlib import Path
+
+from django.core.exceptions import ValidationError
+from django.core.management.base import BaseCommand, CommandError
+
+from simcore.errors import SimcoreInputError
+from simcore.fastsim_import import load_fastsim_yaml
+from tradestudy.models import Architecture
+from tradestudy.services import architecture_from_spec
+
+
+class Command(BaseCommand):
+    help = "Import a FASTSim 3 vehicle file (YAML) as a new architecture."
+
+    def add_arguments(self, parser):
+        parser.add_argument("file", type=Path)
+        parser.add_argument("--name", help="the architecture's name (default: FASTSim's)")
+
+    def handle(self, *args, file: Path, name: str | None, **options):
+        try:
+            document = load_fastsim_yaml(file)
+        except SimcoreInputError as exc:
+            raise CommandError(f"{file}: {exc}") from None
+        if name:
+            document["name"] = name
+        if Architecture.objects.filter(name=document["name"]).exists():
+            raise CommandError(
+                f"an architecture named {document['name']!r} exists already (give --name)"
+            )
+        try:
+            architecture = architecture_from_spec(document)
+        except (SimcoreInputError, ValidationError) as exc:
+            raise CommandError(f"{file}: {exc}") from None
+        self.stdout.write(f"architecture {architecture.pk}: {architecture.name}")
