@@ -202,7 +202,10 @@ CELERY_TASK_IGNORE_RESULT = True
 CELERY_TASK_ACKS_LATE = True
 CELERY_TASK_REJECT_ON_WORKER_LOST = True
 CELERY_WORKER_PREFETCH_MULTIPLIER = 1
-CELERY_WORKER_CANCEL_LONG_RUNNING_TASKS_ON_CONNECTION_LOSS = True
+# A run in progress goes on when the broker connection is lost and stores its outcome (the
+# database needs no broker); cancelling it could strand it as running when the broker comes
+# back without its message. The claim protocol keeps a redelivery from running it twice.
+CELERY_WORKER_CANCEL_LONG_RUNNING_TASKS_ON_CONNECTION_LOSS = False
 CELERY_BROKER_CONNECTION_RETRY_ON_STARTUP = True
 # Workers log through the LOGGING above (JSON lines in production) instead of Celery's own.
 CELERY_WORKER_HIJACK_ROOT_LOGGER = False
