@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install into .venv, migrate, load the shipped reference data, run the reference
-# study through simcore, then serve the site on http://127.0.0.1:8000/ (admin at /admin/).
+# study through simcore and the shipped sweep (about a second), then serve the site on
+# http://127.0.0.1:8000/ (admin at /admin/).
 # DATABASE_URL selects the database (SQLite db.sqlite3 in the project folder when unset).
 # Set EVSTUDY_NO_SERVER=1 to stop after the study (for timing and scripts).
 set -euo pipefail
@@ -13,6 +14,7 @@ fi
 .venv/bin/python manage.py migrate --no-input -v 0
 .venv/bin/python manage.py load_reference_data
 .venv/bin/python manage.py run_reference_study
+.venv/bin/python manage.py run_sweep
 if [ "${EVSTUDY_NO_SERVER:-0}" = "1" ]; then
   exit 0
 fi

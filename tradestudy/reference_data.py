@@ -2,7 +2,8 @@
 
 Drive cycles, the reference vehicles and candidate architectures (which also fill the library
 of bodies, batteries and drive units), a generic drive unit, the PSC requirement set and test
-plan, the RPN risk matrix, the trade-off matrix and the reference study definitions. Each row is
+plan, the RPN risk matrix, the trade-off matrix, the reference study definitions and the shipped
+sweep definitions (fixtures/sweeps/, not run: ``manage.py run_sweep``). Each row is
 keyed by its natural name and written only when it differs, so a second load changes nothing.
 """
 
@@ -24,6 +25,7 @@ from tradestudy.services import (
     load_study,
     load_trade_off_matrix,
 )
+from tradestudy.sweeps import load_sweep_file
 
 # The library's generic unit: only the peak power is given, so simcore scales the rest from its
 # reference unit (see simcore.driveunit).
@@ -91,4 +93,8 @@ def load_reference_data(fixtures_dir: Path) -> LoadReport:
     if study_path.exists():
         for data in json.loads(study_path.read_text(encoding="utf-8"))["studies"]:
             load_study(data, architectures)
+
+    for path in sorted((fixtures_dir / "sweeps").glob("*.json")):
+        _, written = load_sweep_file(path)
+        report.add("sweeps", written)
     return report
