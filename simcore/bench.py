@@ -14,7 +14,7 @@ Measured (medians of repeated runs, wall time, in this process):
   ``bench`` extra); otherwise null.
 
 The process is pinned to one CPU where the platform allows it. The table comes first, the last
-line is one JSON object (INTERFACES.md)::
+line is one JSON object (the README)::
 
     {"udds_ms": {"FR": ..., ...}, "hwfet_ms": {...}, "uo_table_build_s": ...,
      "reference_study_s": ..., "fastsim_bolt_udds_ms": ... or null, "fr_udds_over_fastsim": ...}

@@ -1,4 +1,4 @@
-"""Model correlation against logged data (PHYSICS.md section 6).
+"""Model correlation against logged data (docs/model.md section 6).
 
 NCCP = max(R_xy) / max(R_xx, R_yy): the peak of the cross-correlation of logged ``x`` and
 simulated ``y`` over all lags, normalised by the larger of the two auto-correlation peaks (which

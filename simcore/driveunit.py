@@ -43,7 +43,7 @@ GENERIC_ROTOR_INERTIA_PER_NM = 1.0e-4
 # characteristic point. With them the motor + inverter map peaks at about 96.4 %, gives 91.7 %
 # at the corner point (peak torque at base speed) and about 90 % at 5-10 % load in the middle of
 # the speed range: the shape of published PM traction-unit maps and the 94-96 % peak of
-# PHYSICS.md section 2.
+# docs/model.md section 2.
 LOSS_SHARE_COPPER_AT_PEAK_TORQUE = 0.085  # kc T_cap^2
 LOSS_SHARE_IRON_AT_BASE_SPEED = 0.003  # ki w_base
 LOSS_SHARE_WINDAGE_AT_MAX_SPEED = 0.03  # kw w_max^3

@@ -1,6 +1,6 @@
-"""The test procedures of PHYSICS.md section 6 and the figures they report.
+"""The test procedures of docs/model.md section 6 and the figures they report.
 
-Each procedure returns a dict with the keys of the command line's JSON (INTERFACES.md) and keeps
+Each procedure returns a dict with the keys of the command line's JSON (the README) and keeps
 the :class:`SimResult` it came from under ``result`` for callers that want the time series.
 """
 

@@ -8,7 +8,7 @@ explicit; when a limit binds, the step is solved by fixed-point iteration on its
 (the limits depend on it through load transfer and speed). A run that follows its trace exactly
 with no limit binding is computed over whole arrays instead (:mod:`simcore.fastpath`).
 
-The controller chain (PHYSICS.md section 4):
+The controller chain (docs/model.md section 4):
 
 1. pedal map: request = pedal^n x ideal total envelope (sum of the axle envelopes);
 2. limits on the total: thermal derate K_th per unit, chassis (adhesion per axle), BMS power;

@@ -4,7 +4,7 @@ Strategies work in *effective* axle torque u (axle torque beyond each unit's spi
 :mod:`simcore.driveunit`): the request U = u_front + u_rear, with per-axle limits
 ``lo <= u <= hi`` (``lo <= 0`` generating, ``hi >= 0`` motoring) already holding the envelope,
 thermal derate and adhesion. A strategy returns a split; :func:`reallocate` then re-requests what
-one axle cannot deliver from the other (PHYSICS.md section 4 item 4), so a strategy may ask for
+one axle cannot deliver from the other (docs/model.md section 4 item 4), so a strategy may ask for
 more than an axle's limit.
 
 Every strategy has a motoring role (``split_drive``, U >= 0) and a regenerative role
@@ -12,7 +12,7 @@ Every strategy has a motoring role (``split_drive``, U >= 0) and a regenerative 
 the run, updated through ``commit`` after each step. ``friction_split`` places the friction-brake
 force on the axles; the default aims at the spec's fixed brake-force distribution.
 
-The strategies (PHYSICS.md section 5):
+The strategies (docs/model.md section 5):
 
 - FR, fixed ratio: the rear takes T_cap,r / (T_cap,f + T_cap,r) of the total.
 - TA, torque assist: rear first when motoring, front first in regen.
@@ -298,7 +298,7 @@ def ideal_front_braking_force_n(vehicle, total_n: float) -> float:
 
 
 def ideal_rear_braking_force_n(vehicle, front_n: float) -> float:
-    """The rear force on the ideal curve for a front force (the inverse of PHYSICS.md's
+    """The rear force on the ideal curve for a front force (the inverse of docs/model.md's
     F_bf(F_br) = (a - (2h/(m g)) F_br - sqrt(a^2 - (4 L h/(m g)) F_br)) / (2h/(m g)))."""
     mg = vehicle.mass_kg * GRAVITY_MPS2
     b, h, L = vehicle.cg_to_rear_m, vehicle.cg_height_m, vehicle.wheelbase_m

@@ -144,7 +144,7 @@ def run_point(
     Returns
     -------
     dict
-        ``{test: {figure: value}}``, the keys of INTERFACES.md (``ivm60_s``,
+        ``{test: {figure: value}}``, the keys of the README (``ivm60_s``,
         ``range_adjusted_mi`` ...). Bad input raises :class:`SimcoreInputError`.
     """
     spec = parse_spec(as_document(document))

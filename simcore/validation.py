@@ -1,4 +1,4 @@
-"""Model validation against a logged drive (PHYSICS.md section 6).
+"""Model validation against a logged drive (docs/model.md section 6).
 
 The architecture is run on the logged speed trace (on the log's own time base, or resampled to a
 uniform step), and each logged signal is compared with its simulated counterpart: NCCP and

@@ -1,7 +1,7 @@
 """The vehicle: a 1-DOF longitudinal glider with load transfer, its drive units and battery.
 
 Road load is either drag + rolling resistance or the EPA coast-down polynomial; axle normal loads
-follow PHYSICS.md section 1::
+follow docs/model.md section 1::
 
     F_z,front = (b m g cos(theta) - h (m a_x + F_drag + m g sin(theta)) - M_pitch) / L
     F_z,rear  = m g cos(theta) - F_z,front

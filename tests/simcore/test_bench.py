@@ -1,4 +1,4 @@
-"""``python -m simcore bench`` prints a table and then one JSON line of the INTERFACES.md shape
+"""``python -m simcore bench`` prints a table and then one JSON line of the the README shape
 (checked on its quick form: one repeat, one vehicle in the study)."""
 
 import json

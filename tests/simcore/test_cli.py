@@ -1,4 +1,4 @@
-"""The command line contract of INTERFACES.md, run as a real subprocess."""
+"""The command line contract of the README, run as a real subprocess."""
 
 import json
 import subprocess

@@ -1,4 +1,4 @@
-"""NCCP and the correlation coefficient (PHYSICS.md section 6)."""
+"""NCCP and the correlation coefficient (docs/model.md section 6)."""
 
 import numpy as np
 import pytest

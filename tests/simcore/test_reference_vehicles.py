@@ -1,4 +1,4 @@
-"""The model against published figures (PHYSICS.md section 7), with the tolerances of the issue.
+"""The model against published figures (docs/model.md section 7) and their tolerances.
 
 Stock LYRIQ: IVM-60 within 10 % of the vehicle test (5.9 s); UDDS and HWFET unadjusted MPGe within
 7 % of EPA (136, 118.1). Mach-E (EPA coast-down road load): MPGe within 7 % of 146.3 / 127.3 and

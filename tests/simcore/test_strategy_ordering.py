@@ -1,5 +1,5 @@
 """Energy ordering of the strategies on architecture 1 (UDDS, HWFET, regen on and off) and the
-PHYSICS.md section 7 reference figures.
+docs/model.md section 7 reference figures.
 
 UO is the pointwise minimum of loss on the trajectory every strategy follows, so its energy is at
 or below every other strategy's; GO minimises the *penalised* cost, so its energy equals UO's to

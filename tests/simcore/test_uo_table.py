@@ -7,7 +7,7 @@ from simcore.optimal import UnitModel, _envelope_limits, build_uo_table, split_i
 
 from .strategy_runs import vehicle
 
-LOSS_RTOL = 1e-3  # PHYSICS.md section 5: the table within 0.1 % of the least loss
+LOSS_RTOL = 1e-3  # docs/model.md section 5: the table within 0.1 % of the least loss
 
 
 def _loss_w(front, rear, veh, w_wheel, total, u):
