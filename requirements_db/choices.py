@@ -2,6 +2,8 @@
 
 from django.db import models
 
+from simcore.logdata import LOG_SIGNALS
+
 
 class Category(models.TextChoices):
     SAFETY = "safety", "Software and systems safety"
@@ -62,6 +64,16 @@ METRICS = (
     "max_speed_error_mph",
     "rms_speed_error_mph",
 )
+# A model validation's figures (simcore.validation): the minima over the logged signals, and
+# per signal ``nccp.<signal>`` / ``correlation_coefficient.<signal>``.
+VALIDATION_SIGNALS = tuple(LOG_SIGNALS)
+VALIDATION_METRICS = (
+    "nccp_min",
+    "correlation_coefficient_min",
+    *(f"nccp.{signal}" for signal in VALIDATION_SIGNALS),
+    *(f"correlation_coefficient.{signal}" for signal in VALIDATION_SIGNALS),
+)
+METRICS = (*METRICS, *VALIDATION_METRICS)
 
 
 class Verdict(models.TextChoices):
@@ -73,6 +85,7 @@ class EvidenceSource(models.TextChoices):
     RUN = "run", "Simulation run"
     TEST_LOG = "test_log", "Uploaded test log"
     SCENARIO = "scenario", "PSC logic scenario"
+    VALIDATION = "validation", "Model validation"
 
 
 class VerificationStatus(models.TextChoices):

@@ -1,11 +1,13 @@
 """Requirement services: verdicts from measurable criteria, verification evidence and the
 status roll-up, test-log parsing, and loading a requirement set.
 
-Evidence (a Verification) links a test case to a succeeded run, an uploaded test log or a run
-of the PSC logic scenario the test case names; its verdict is the test case's criterion applied
-to the value measured, or the scenario's own pass/fail. It goes stale when, after it was judged,
-the architecture's spec no longer equals the spec the run simulated, simcore's version differs
-from the run's (or from the one that ran the scenario), the scenario file's SHA-256 differs, or
+Evidence (a Verification) links a test case to a succeeded run, an uploaded test log, a run
+of the PSC logic scenario the test case names or a succeeded model validation (NCCP and r on a
+logged drive); its verdict is the test case's criterion applied to the value measured, or the
+scenario's own pass/fail. It goes stale when, after it was judged, the architecture's spec no
+longer equals the spec the run (or validation) simulated, simcore's version differs from the
+run's (or from the one that ran the scenario or the validation), the scenario file's SHA-256
+differs, or
 the test case or one of its requirements changed (their change history says so). A
 requirement's status rolls up from the newest evidence of each of its test cases (and of its
 child requirements): failed if any current evidence failed, stale if any is stale, verified if
@@ -34,7 +36,13 @@ from django.db import transaction
 from django.db.models import Max, OuterRef, Subquery
 
 from evstudy.sync import sync_row
-from requirements_db.choices import METRICS, Comparator, Verdict, VerificationStatus
+from requirements_db.choices import (
+    METRICS,
+    VALIDATION_METRICS,
+    Comparator,
+    Verdict,
+    VerificationStatus,
+)
 from requirements_db.history import acting_as
 from requirements_db.models import (
     ChangeRecord,
@@ -195,6 +203,43 @@ def verify_with_test_log(
     if value is None:
         raise ValidationError({"test_log": f"has no {test_case.metric} value"})
     return _create(test_case, value, test_log=test_log, user=user, note=note)
+
+
+def validation_value(metric: str, figures: dict[str, Any]) -> float | None:
+    """A validation metric in a model validation's figures: ``nccp_min`` at the top,
+    ``nccp.battery_current_a`` under the signal (None when that signal was not logged)."""
+    if "." in metric:
+        figure, signal = metric.split(".", 1)
+        value = ((figures.get("signals") or {}).get(signal) or {}).get(figure)
+    else:
+        value = figures.get(metric)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return None
+    return float(value)
+
+
+@transaction.atomic
+def verify_with_validation(
+    test_case: TestCase, validation: Any, *, user: Any = None, note: str = ""
+) -> Verification:
+    """Attach a succeeded model validation to a test case whose metric is one of its figures
+    (``nccp_min >= 0.85``, ``nccp.battery_current_a >= 0.9``) and judge it."""
+    _check_measurable(test_case)
+    if validation.status != "succeeded":
+        raise ValidationError({"validation": f"has not succeeded (it is {validation.status})"})
+    if test_case.metric not in VALIDATION_METRICS:
+        raise ValidationError(
+            {
+                "validation": f"{test_case.identifier} judges {test_case.metric}, not a "
+                f"validation figure (one of {', '.join(VALIDATION_METRICS)})"
+            }
+        )
+    value = validation_value(test_case.metric, validation.figures)
+    if value is None:
+        raise ValidationError(
+            {"validation": f"has no {test_case.metric} (the signal was not logged)"}
+        )
+    return _create(test_case, value, validation=validation, user=user, note=note)
 
 
 @transaction.atomic
@@ -358,6 +403,18 @@ def staleness(verification: Verification, index: EvidenceIndex | None = None) ->
                 f"simcore changed after the run ({run.simcore_version or 'unknown'} -> "
                 f"{simcore_version()})"
             )
+    validation = verification.validation
+    if validation is not None:
+        # like a run: the validation simulated the spec frozen when it was queued
+        if index.spec_of(validation.architecture) != validation.spec:
+            reasons.append(
+                f"architecture {validation.architecture.name!r} changed after the validation"
+            )
+        if validation.simcore_version != simcore_version():
+            reasons.append(
+                f"simcore changed after the validation ({validation.simcore_version or 'unknown'}"
+                f" -> {simcore_version()})"
+            )
     if verification.scenario:
         now = index.scenario_sha256(verification.scenario)
         if now is None:
@@ -417,7 +474,9 @@ def roll_up(statuses: Iterable[str]) -> str:
 
 def case_evidence(test_case: TestCase) -> CaseEvidence:
     newest = (
-        test_case.verifications.select_related("run__architecture", "test_log")
+        test_case.verifications.select_related(
+            "run__architecture", "test_log", "validation__architecture"
+        )
         .order_by("-judged_at", "-id")
         .first()
     )
@@ -467,6 +526,10 @@ def all_requirement_statuses() -> dict[int, RequirementStatus]:
         "run__architecture__front_drive_unit",
         "run__architecture__rear_drive_unit",
         "test_log",
+        "validation__architecture__body",
+        "validation__architecture__battery",
+        "validation__architecture__front_drive_unit",
+        "validation__architecture__rear_drive_unit",
     ).in_bulk([c.newest_id for c in cases if c.newest_id])
     evidence_of: dict[int, list[CaseEvidence]] = {pk: [] for pk in requirements}
     for case in cases:

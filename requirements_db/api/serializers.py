@@ -16,7 +16,7 @@ from requirements_db.models import (
     Verification,
 )
 from requirements_db.services import TestLogError, _log_value, staleness
-from tradestudy.models import Run
+from tradestudy.models import Run, ValidationRun
 
 
 class RequirementSerializer(ModelCleanSerializer):
@@ -100,6 +100,9 @@ class VerificationSerializer(serializers.ModelSerializer):
     test_log = serializers.PrimaryKeyRelatedField(
         queryset=TestLog.objects.all(), required=False, allow_null=True
     )
+    validation = serializers.PrimaryKeyRelatedField(
+        queryset=ValidationRun.objects.all(), required=False, allow_null=True
+    )
     # Blank for scenario evidence; declared because a read-only model field loses allow_blank
     # and its schema would refuse "".
     metric = serializers.ChoiceField(
@@ -120,6 +123,7 @@ class VerificationSerializer(serializers.ModelSerializer):
             "test_case",
             "run",
             "test_log",
+            "validation",
             "scenario",
             "note",
             "metric",
@@ -164,9 +168,9 @@ class VerificationSerializer(serializers.ModelSerializer):
         return self._reasons(obj)
 
     def validate(self, attrs):
-        if bool(attrs.get("run")) == bool(attrs.get("test_log")):
+        if sum(bool(attrs.get(k)) for k in ("run", "test_log", "validation")) != 1:
             raise serializers.ValidationError(
-                {"non_field_errors": ["give either a run or a test_log"]}
+                {"non_field_errors": ["give one of a run, a test_log or a validation"]}
             )
         return attrs
 

@@ -31,6 +31,7 @@ from requirements_db.services import (
     verify_with_run,
     verify_with_scenario,
     verify_with_test_log,
+    verify_with_validation,
 )
 from tradestudy.models import Architecture
 
@@ -132,8 +133,12 @@ def evidence_body(status_: object, view) -> dict:
         architecture = None
         if verification is not None and verification.run_id:
             architecture = verification.run.architecture.name
-        elif verification is not None and verification.test_log.architecture_id:
-            architecture = verification.test_log.architecture.name
+        elif verification is not None and verification.validation_id:
+            architecture = verification.validation.architecture.name
+        elif verification is not None and verification.test_log_id:
+            # a scenario has no architecture, a test log may name none
+            log_architecture = verification.test_log.architecture
+            architecture = log_architecture.name if log_architecture else None
         cases.append(
             {
                 "test_case": case.test_case.pk,
@@ -242,9 +247,12 @@ class VerificationViewSet(
     mixins.DestroyModelMixin,
     viewsets.GenericViewSet,
 ):
-    """Evidence: POST a test case with a run or a test log; the verdict is computed."""
+    """Evidence: POST a test case with a run, a test log or a model validation; the verdict is
+    computed."""
 
-    queryset = Verification.objects.select_related("test_case", "run__architecture", "test_log")
+    queryset = Verification.objects.select_related(
+        "test_case", "run__architecture", "test_log", "validation__architecture"
+    )
     serializer_class = s.VerificationSerializer
     permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
     query_filters = {
@@ -258,6 +266,13 @@ class VerificationViewSet(
         if data.get("run") is not None:
             serializer.instance = verify_with_run(
                 data["test_case"], data["run"], user=self.request.user, note=data.get("note", "")
+            )
+        elif data.get("validation") is not None:
+            serializer.instance = verify_with_validation(
+                data["test_case"],
+                data["validation"],
+                user=self.request.user,
+                note=data.get("note", ""),
             )
         else:
             serializer.instance = verify_with_test_log(

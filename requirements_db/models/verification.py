@@ -1,5 +1,5 @@
-"""Evidence: a simulation run, an uploaded test log or a PSC logic scenario run attached to a
-test case, with its verdict.
+"""Evidence: a simulation run, an uploaded test log, a PSC logic scenario run or a model
+validation on a logged drive attached to a test case, with its verdict.
 
 The criterion (metric, comparator, threshold) is copied at the time of judging, so a verdict
 shows what it was judged against even after the test case changes; the change makes the
@@ -61,6 +61,14 @@ class Verification(models.Model):
     test_log = models.ForeignKey(
         TestLog, on_delete=models.PROTECT, null=True, blank=True, related_name="verifications"
     )
+    validation = models.ForeignKey(
+        "tradestudy.ValidationRun",
+        on_delete=models.PROTECT,
+        null=True,
+        blank=True,
+        related_name="verifications",
+        help_text="a model validation whose NCCP or r is the measured value",
+    )
     scenario = models.CharField(
         max_length=100, blank=True, help_text="the scenario run, by its fixtures/scenarios name"
     )
@@ -90,11 +98,23 @@ class Verification(models.Model):
         ordering = ["-judged_at", "-id"]
         constraints = [
             models.CheckConstraint(
-                condition=models.Q(run__isnull=False, test_log__isnull=True, scenario="")
-                | models.Q(run__isnull=True, test_log__isnull=False, scenario="")
-                | (models.Q(run__isnull=True, test_log__isnull=True) & ~models.Q(scenario="")),
+                condition=models.Q(
+                    run__isnull=False, test_log__isnull=True, validation__isnull=True, scenario=""
+                )
+                | models.Q(
+                    run__isnull=True, test_log__isnull=False, validation__isnull=True, scenario=""
+                )
+                | models.Q(
+                    run__isnull=True, test_log__isnull=True, validation__isnull=False, scenario=""
+                )
+                | (
+                    models.Q(run__isnull=True, test_log__isnull=True, validation__isnull=True)
+                    & ~models.Q(scenario="")
+                ),
                 name="verification_has_one_source",
-                violation_error_message="Evidence is either a run, a test log or a scenario.",
+                violation_error_message=(
+                    "Evidence is either a run, a test log, a model validation or a scenario."
+                ),
             )
         ]
 
@@ -111,4 +131,6 @@ class Verification(models.Model):
     def source(self) -> str:
         if self.scenario:
             return "scenario"
+        if self.validation_id:
+            return "validation"
         return "run" if self.run_id else "test_log"
