@@ -604,44 +604,99 @@ def _defaults(item: dict, fields: tuple[str, ...], model: type) -> dict[str, Any
     return values
 
 
-@transaction.atomic
+class RequirementSetError(ValueError):
+    """A requirement set refused as a whole: ``where`` names the item at fault (a file line, a
+    ReqIF element, or ``test_cases[3]``), the message the field and the problem."""
+
+    def __init__(self, where: str, message: str):
+        self.where = where
+        self.message = message
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+def _messages(error: ValidationError) -> str:
+    if hasattr(error, "error_dict"):
+        return "; ".join(
+            f"{field}: {' '.join(messages)}" for field, messages in error.message_dict.items()
+        )
+    return " ".join(error.messages)
+
+
 def load_requirement_set(path: str | Path, *, actor: str = "load_requirement_set") -> dict:
     """Create or update the requirements, legs and cases of a file; return change counts."""
     data = json.loads(Path(path).read_text(encoding="utf-8"))
+    return apply_requirement_set(data, actor=actor)
+
+
+@transaction.atomic
+def apply_requirement_set(
+    data: dict,
+    *,
+    actor: str = "load_requirement_set",
+    user: Any = None,
+    where: Any = None,
+) -> dict:
+    """Create or update the requirements, legs and cases of a requirement-set dict (the
+    fixture file's shape), keyed by identifier; return change counts.
+
+    All or nothing: a row that is refused (full_clean) or a reference to an identifier that is
+    neither in the set nor in the database raises RequirementSetError, naming the item by
+    ``where(kind, index)`` (default ``requirements[3]``), and nothing is written. Rows not in
+    the set are left as they are.
+    """
     counts = {"created": 0, "changed": 0}
+    where = where or (lambda kind, index: f"{kind}[{index}]")
 
     def note(created: bool, changed: bool) -> None:
         counts["created" if created else "changed"] += int(created or changed)
 
-    with acting_as(None, actor):
-        requirements = {}
-        for item in data["requirements"]:
-            values = _defaults(item, REQUIREMENT_FIELDS, Requirement)
-            req, created, changed = sync_row(
-                Requirement, {"identifier": item["identifier"]}, values
+    def synced(kind: str, index: int, model: type, item: dict, values: dict):
+        try:
+            return sync_row(model, {"identifier": item["identifier"]}, values)
+        except ValidationError as exc:
+            raise RequirementSetError(where(kind, index), _messages(exc)) from None
+
+    def lookup(kind: str, index: int, model: type, known: dict, identifier: str, field: str):
+        row = known.get(identifier) or model.objects.filter(identifier=identifier).first()
+        if row is None:
+            raise RequirementSetError(
+                where(kind, index), f"{field}: no {model._meta.verbose_name} {identifier!r}"
             )
+        return row
+
+    with acting_as(user, actor):
+        requirements = {}
+        for index, item in enumerate(data.get("requirements", [])):
+            values = _defaults(item, REQUIREMENT_FIELDS, Requirement)
+            req, created, changed = synced("requirements", index, Requirement, item, values)
             requirements[req.identifier] = req
             note(created, changed)
         # Parents after every requirement exists, so a file may list them in any order.
-        for item in data["requirements"]:
-            parent = requirements[item["parent"]] if item.get("parent") else None
-            req = requirements[item["identifier"]]
-            _, created, changed = sync_row(
-                Requirement, {"identifier": req.identifier}, {"parent": parent}
+        for index, item in enumerate(data.get("requirements", [])):
+            parent = None
+            if item.get("parent"):
+                parent = lookup(
+                    "requirements", index, Requirement, requirements, item["parent"], "parent"
+                )
+            _, created, changed = synced(
+                "requirements", index, Requirement, item, {"parent": parent}
             )
             note(created, changed)
         legs = {}
-        for item in data["test_legs"]:
+        for index, item in enumerate(data.get("test_legs", [])):
             values = _defaults(item, TEST_LEG_FIELDS, TestLeg)
-            leg, created, changed = sync_row(TestLeg, {"identifier": item["identifier"]}, values)
+            leg, created, changed = synced("test_legs", index, TestLeg, item, values)
             legs[leg.identifier] = leg
             note(created, changed)
-        for item in data["test_cases"]:
+        for index, item in enumerate(data.get("test_cases", [])):
             values = _defaults(item, TEST_CASE_FIELDS, TestCase)
-            values["leg"] = legs[item["leg"]]
-            case, created, changed = sync_row(TestCase, {"identifier": item["identifier"]}, values)
+            values["leg"] = lookup("test_cases", index, TestLeg, legs, item.get("leg", ""), "leg")
+            case, created, changed = synced("test_cases", index, TestCase, item, values)
             note(created, changed)
-            wanted = {requirements[ident].pk for ident in item.get("requirements", [])}
+            wanted = {
+                lookup("test_cases", index, Requirement, requirements, ident, "requirements").pk
+                for ident in item.get("requirements", [])
+            }
             if set(case.requirements.values_list("pk", flat=True)) != wanted:
                 case.requirements.set(wanted)
                 counts["changed"] += int(not created)

@@ -175,6 +175,20 @@ class VerificationSerializer(serializers.ModelSerializer):
         return attrs
 
 
+class RequirementImportSerializer(serializers.Serializer):
+    file = serializers.FileField(help_text="a CSV or ReqIF file as the export writes it")
+    file_format = serializers.ChoiceField(
+        choices=["csv", "reqif"],
+        required=False,
+        help_text="default: reqif for a .reqif file or XML, else csv",
+    )
+
+
+class RequirementImportResultSerializer(serializers.Serializer):
+    created = serializers.IntegerField()
+    changed = serializers.IntegerField()
+
+
 class EvidenceCaseSerializer(serializers.Serializer):
     test_case = serializers.IntegerField()
     identifier = serializers.CharField()

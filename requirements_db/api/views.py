@@ -3,16 +3,22 @@ token's user in the change history."""
 
 from __future__ import annotations
 
+import json
+
 from django.db import transaction
+from django.utils import timezone
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import OpenApiParameter, OpenApiResponse, extend_schema
 from rest_framework import mixins, parsers, status, viewsets
 from rest_framework.decorators import action
 from rest_framework.exceptions import ValidationError
+from rest_framework.renderers import BaseRenderer, JSONRenderer
 from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
 from evstudy.api.permissions import DeleteOwnOrStaff
+from evstudy.api.renderers import CSVRenderer
+from requirements_db import interchange
 from requirements_db.choices import (
     Category,
     TestLegKind,
@@ -36,6 +42,19 @@ from requirements_db.services import (
 from tradestudy.models import Architecture
 
 from . import serializers as s
+
+
+class ReqIFRenderer(BaseRenderer):
+    """``?format=reqif``: the view gives the XML text; an error body is written as JSON."""
+
+    media_type = "application/xml"
+    format = "reqif"
+    charset = "utf-8"
+
+    def render(self, data, accepted_media_type=None, renderer_context=None) -> bytes:
+        if isinstance(data, str):
+            return data.encode(self.charset)
+        return json.dumps(data).encode(self.charset)
 
 
 class HistoryAttributionMixin:
@@ -117,6 +136,79 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
     def status_counts(self, request):
         """How many requirements are verified, failed, not verified and stale."""
         return Response(status_counts(self.filter_queryset(self.get_queryset())))
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "format",
+                OpenApiTypes.STR,
+                enum=["json", "csv", "reqif"],
+                description="json (the requirement-set dict), csv or reqif (ReqIF 1.2 XML)",
+            )
+        ],
+        responses={
+            200: OpenApiResponse(OpenApiTypes.OBJECT, "requirements, test_legs, test_cases"),
+            (200, "text/csv"): OpenApiResponse(OpenApiTypes.STR, "one row per item"),
+            (200, "application/xml"): OpenApiResponse(OpenApiTypes.STR, "ReqIF 1.2"),
+        },
+    )
+    @action(
+        detail=False,
+        pagination_class=None,
+        filter_backends=[],
+        renderer_classes=[JSONRenderer, CSVRenderer, ReqIFRenderer],
+    )
+    def export(self, request):
+        """Every requirement, test leg and test case (with their links) as JSON, CSV or ReqIF;
+        what POST .../import/ reads back."""
+        data = interchange.export_set()
+        renderer = request.accepted_renderer.format
+        stamp = timezone.localdate().isoformat()
+        if renderer == "csv":
+            return Response(
+                {"columns": list(interchange.CSV_COLUMNS), "rows": interchange.csv_rows(data)},
+                headers={"Content-Disposition": f'attachment; filename="requirements-{stamp}.csv"'},
+            )
+        if renderer == "reqif":
+            return Response(
+                interchange.to_reqif(data),
+                headers={
+                    "Content-Disposition": f'attachment; filename="requirements-{stamp}.reqif"'
+                },
+            )
+        return Response(data)
+
+    @extend_schema(
+        request={"multipart/form-data": s.RequirementImportSerializer},
+        responses={200: s.RequirementImportResultSerializer},
+    )
+    @action(
+        detail=False,
+        methods=["post"],
+        url_path="import",
+        parser_classes=[parsers.MultiPartParser],
+        pagination_class=None,
+        filter_backends=[],
+    )
+    def import_file(self, request):
+        """Create or update requirements, test legs and test cases from a CSV or ReqIF file,
+        keyed by identifier; all or nothing: a bad file names the line or element, and nothing
+        is written."""
+        upload = s.RequirementImportSerializer(data=request.data)
+        upload.is_valid(raise_exception=True)
+        data = upload.validated_data
+        try:
+            text = data["file"].read().decode("utf-8-sig")
+        except UnicodeDecodeError:
+            raise ValidationError({"file": ["must be UTF-8 text"]}) from None
+        file_format = data.get("file_format") or interchange.guess_format(
+            data["file"].name or "", text
+        )
+        try:
+            counts = interchange.import_text(text, file_format, user=request.user)
+        except interchange.RequirementSetError as exc:
+            raise ValidationError({"file": [str(exc)]}) from None
+        return Response(counts)
 
     @extend_schema(responses={200: s.EvidenceSerializer})
     @action(detail=True)
