@@ -28,7 +28,11 @@ class TokenAuthentication(authentication.BaseAuthentication):
             key = header[1].decode("ascii")
         except UnicodeDecodeError:
             raise exceptions.AuthenticationFailed("invalid token") from None
-        token = Token.objects.select_related("user").filter(digest=digest(key)).first()
+        try:
+            # digest is unique: a get() needs no ORDER BY, unlike first()
+            token = Token.objects.select_related("user").get(digest=digest(key))
+        except Token.DoesNotExist:
+            token = None
         if token is None or not token.user.is_active:
             raise exceptions.AuthenticationFailed("invalid token")
         now = timezone.now()

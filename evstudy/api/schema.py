@@ -31,8 +31,9 @@ ERROR_DESCRIPTIONS = {
     "400": "a parameter or a field of the body is refused; the body names it",
     "401": "no valid `Authorization: Token <key>` header",
     "403": "only the job's creator or staff may delete it",
-    "404": "no such object, or no such page of the list",
+    "404": "no such object or page, or an unknown ?format=",
     "409": "other rows depend on it; the body names them",
+    "415": "the body's Content-Type is not one the operation reads",
     "422": "the Idempotency-Key was used with a different request",
 }
 
@@ -44,8 +45,10 @@ def _error_codes(path: str, method: str, operation: dict) -> list[str]:
     parameters = operation.get("parameters", [])
     if "requestBody" in operation or any(p["in"] in ("query", "header") for p in parameters):
         codes.append("400")
-    if "{" in path or any(p["name"] == "page" for p in parameters):
-        codes.append("404")
+    # Any URL answers 404 for an object or page that does not exist or an unknown ?format=.
+    codes.append("404")
+    if "requestBody" in operation:
+        codes.append("415")
     if method == "delete":
         codes += ["403", "409"]
     if any(p["in"] == "header" and p["name"] == "Idempotency-Key" for p in parameters):

@@ -16,7 +16,7 @@ def schema(client):
 def test_it_documents_the_errors_each_operation_can_answer(schema):
     runs = schema["paths"]["/api/v1/runs/"]
     assert {"200", "400", "401", "404"} <= set(runs["get"]["responses"])
-    assert {"202", "400", "401", "422"} <= set(runs["post"]["responses"])
+    assert {"202", "400", "401", "415", "422"} <= set(runs["post"]["responses"])
     delete = schema["paths"]["/api/v1/runs/{id}/"]["delete"]["responses"]
     assert {"401", "403", "404", "409"} <= set(delete)
     csv = schema["paths"]["/api/v1/runs/{id}/series/"]["get"]["responses"]["404"]["content"]

@@ -33,7 +33,13 @@ from tradestudy import analysis, sweeps
 from tradestudy.choices import RunStatus, SimTest
 from tradestudy.models import CalibrationJob, DriveLog, Sweep, ValidationRun
 
-from .serializers import ARCHITECTURES_WITH_PARTS, LINKS_SCHEMA, StrategyField, api_path
+from .serializers import (
+    ARCHITECTURES_WITH_PARTS,
+    LINKS_SCHEMA,
+    StrategyField,
+    api_path,
+    spec_strategy_field,
+)
 from .views import CSV_RESPONSE, IDEMPOTENCY_PARAMETER, STATUS_FILTER, UUID_PATTERN
 
 MAX_LOG_BYTES = 20 * 1024 * 1024
@@ -678,6 +684,7 @@ class SweepCreateSerializer(serializers.Serializer):
 
 class SweepSerializer(serializers.ModelSerializer):
     id = serializers.UUIDField(source="uuid", read_only=True)
+    strategy = spec_strategy_field()
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
     runs_by_status = serializers.SerializerMethodField()
     wall_time_s = serializers.FloatField(read_only=True, allow_null=True)

@@ -47,6 +47,17 @@ def strategy_error(strategy: str, test: str) -> str | None:
     return None
 
 
+def spec_strategy_field() -> serializers.ChoiceField:
+    """A read-only strategy that may be blank (the spec's own). Declared, because a read-only
+    field built from the model loses allow_blank and its schema would refuse ""."""
+    return serializers.ChoiceField(
+        choices=list(STRATEGIES),
+        allow_blank=True,
+        read_only=True,
+        help_text="blank: the spec's own",
+    )
+
+
 class StrategyField(serializers.ChoiceField):
     """A strategy name in any case, stored as simcore spells it (upper case)."""
 
@@ -219,15 +230,9 @@ class RunCreateSerializer(serializers.Serializer):
 
 
 class RunSerializer(serializers.ModelSerializer):
-    # Declared: a read-only field built from the model loses allow_blank and its schema would
-    # refuse the blank strategy and the null study that runs outside a study have.
+    # Declared with allow_null (a run outside a study has none) and a strategy that may be blank.
     study = serializers.SlugRelatedField(slug_field="uuid", read_only=True, allow_null=True)
-    strategy = serializers.ChoiceField(
-        choices=list(STRATEGIES),
-        allow_blank=True,
-        read_only=True,
-        help_text="blank: the spec's own",
-    )
+    strategy = spec_strategy_field()
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
     links = serializers.SerializerMethodField()
 

@@ -275,6 +275,19 @@ class RunViewSet(
         "sweep": Filter("sweep__uuid", uuid.UUID, description="the sweep's id"),
     }
 
+    def get_queryset(self):
+        queryset = super().get_queryset()
+        if self.action in ("list", "retrieve"):
+            # What RunSerializer shows and no more: of the architecture and the study only the
+            # name and the id, and not the frozen spec (served by .../spec/). Building and
+            # reading the full rows of all three was a third of a read's time under load.
+            queryset = queryset.only(
+                *(f.name for f in Run._meta.concrete_fields if f.name != "spec"),
+                "architecture__name",
+                "study__uuid",
+            )
+        return queryset
+
     def get_serializer_class(self):
         return s.RunCreateSerializer if self.action == "create" else s.RunSerializer
 
