@@ -30,9 +30,13 @@ def _boolean(value: str) -> bool:
 
 def _integer(value: str) -> int:
     try:
-        return int(value)
+        number = int(value)
     except ValueError:
         raise ValueError("must be a whole number") from None
+    # ids are 64-bit: a larger number matches nothing, and SQLite cannot even compare it
+    if not -(2**63) <= number < 2**63:
+        raise ValueError("is out of range")
+    return number
 
 
 def _uuid(value: str) -> uuid.UUID:
