@@ -81,7 +81,8 @@ services:
       - "${WORKER_CONCURRENCY:-2}"
       - -l
       - info
-    # A run being simulated is requeued if the worker is stopped; give it time to finish.
+    # A stopping worker finishes the run it holds; one killed later is redelivered after the
+    # visibility timeout.
     stop_grace_period: 60s
     depends_on:
       <<: *app-depends-on
