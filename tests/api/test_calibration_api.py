@@ -60,6 +60,9 @@ def test_it_recovers_the_auxiliary_load_and_saves_a_new_version(
     architecture.refresh_from_db()
     assert architecture.to_spec() == original  # never overwritten
     assert shown["links"]["calibrated_spec"] == f"/api/v1/architectures/{version.pk}/spec/"
+    listed = api.get(shown["links"]["calibrated_architecture"]).json()
+    assert listed["derived_from"] == architecture.pk
+    assert listed["links"]["derived_from"] == f"/api/v1/architectures/{architecture.pk}/"
 
     rows = api.get(shown["links"]["results_csv"]).content.decode().strip().split("\n")
     assert rows[0] == "parameter,initial,fitted,sigma,at_bound" and rows[1].startswith(AUX)

@@ -159,6 +159,7 @@ class ArchitectureSerializer(serializers.ModelSerializer):
             "controller",
             "environment",
             "notes",
+            "derived_from",
             "created_at",
             "updated_at",
             "links",
@@ -166,13 +167,25 @@ class ArchitectureSerializer(serializers.ModelSerializer):
         read_only_fields = fields
 
     @extend_schema_field(
-        {"type": "object", "properties": {"self": {"type": "string"}, "spec": {"type": "string"}}}
+        {
+            "type": "object",
+            "properties": {
+                "self": {"type": "string"},
+                "spec": {"type": "string"},
+                "derived_from": {"type": "string"},
+            },
+            "required": ["self", "spec"],
+        }
     )
     def get_links(self, obj) -> dict:
-        return {
+        links = {
             "self": api_path("architecture-detail", obj.pk),
             "spec": api_path("architecture-spec", obj.pk),
         }
+        if obj.derived_from_id:
+            # a calibrated version: the architecture it was fitted from
+            links["derived_from"] = api_path("architecture-detail", obj.derived_from_id)
+        return links
 
 
 class FastsimImportSerializer(serializers.Serializer):
