@@ -50,7 +50,7 @@ class ChangeAction(models.TextChoices):
     DELETED = "deleted", "Deleted"
 
 
-# The simcore result keys a measurable requirement or test case can name (INTERFACES.md).
+# The simcore result keys a measurable requirement or test case can name (README, "Command line").
 METRICS = (
     "ivm60_s",
     "t50_70_s",

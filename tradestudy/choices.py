@@ -22,7 +22,7 @@ class CycleSource(models.TextChoices):
 
 
 class SimTest(models.TextChoices):
-    """The tests of the simcore command line (INTERFACES.md)."""
+    """The tests of the simcore command line (README, "Command line")."""
 
     IVM60 = "ivm60", "IVM to 60 mph"
     T50_70 = "50-70", "50-70 mph"

@@ -1,6 +1,6 @@
 """Checks on drive-cycle series, shared by the DriveCycle model and CSV loading.
 
-The rules are those of the drive-cycle CSV contract (INTERFACES.md): strictly increasing time,
+The rules are those of the drive-cycle CSV contract (README, "Files"): strictly increasing time,
 speed >= 0, finite numbers, one speed (and grade, if any) per time sample.
 """
 

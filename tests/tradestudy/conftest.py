@@ -4,7 +4,7 @@ import copy
 
 import pytest
 
-# The example document of INTERFACES.md.
+# The example vehicle-spec/1 document of docs/vehicle-spec.md.
 INTERFACES_EXAMPLE = {
     "schema": "vehicle-spec/1",
     "name": "Architecture 1 - eFAD + iDM-190 AWD",
@@ -41,7 +41,7 @@ INTERFACES_EXAMPLE = {
 
 @pytest.fixture
 def spec_document():
-    """A fresh copy of the INTERFACES.md example document."""
+    """A fresh copy of the example vehicle-spec/1 document."""
     return copy.deepcopy(INTERFACES_EXAMPLE)
 
 
