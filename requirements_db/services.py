@@ -298,6 +298,40 @@ def verify_scenarios(*, user: Any = None, only_outdated: bool = True) -> list[Ve
     return made
 
 
+def verify_with_reference_runs(
+    architecture: Any, *, user: Any = None, only_outdated: bool = True
+) -> list[Verification]:
+    """Judge every simulated test case by the newest succeeded run of ``architecture`` on its
+    test (the spec's own strategy and regen setting, as the reference study runs them).
+
+    With ``only_outdated`` a test case whose newest evidence is current is skipped, so a second
+    call after an unchanged reference study judges nothing again.
+    """
+    from tradestudy.models import Run
+
+    made = []
+    cases = TestCase.objects.filter(scenario="").exclude(test="").exclude(metric="")
+    for test_case in cases.order_by("identifier"):
+        if only_outdated:
+            evidence = case_evidence(test_case)
+            if evidence.verification is not None and not evidence.stale_reasons:
+                continue
+        run = (
+            Run.objects.filter(
+                architecture=architecture,
+                test=test_case.test,
+                status="succeeded",
+                strategy="",
+                regen__isnull=True,
+            )
+            .order_by("-finished_at")
+            .first()
+        )
+        if run is not None and measured_value(test_case, run.results or {}) is not None:
+            made.append(verify_with_run(test_case, run, user=user, note="reference study"))
+    return made
+
+
 def _create(test_case: TestCase, value: float, *, user: Any, note: str, **source: Any):
     verification = Verification(
         test_case=test_case,

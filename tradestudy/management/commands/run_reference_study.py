@@ -1,5 +1,6 @@
 """``manage.py run_reference_study``: run the reference studies in this process through simcore,
-then the PSC logic scenarios the test plan names (requirements_db.services.verify_scenarios).
+then the PSC logic scenarios the test plan names (requirements_db.services.verify_scenarios), and
+judges the simulated test cases on the runs of the architecture the risk matrix prefers.
 
 Runs that already succeeded for the same spec and simcore version are kept, and a scenario whose
 newest verdict is still current is not run again, so a second call only runs what is new;
@@ -8,9 +9,9 @@ newest verdict is still current is not run again, so a second call only runs wha
 
 from django.core.management.base import BaseCommand, CommandError
 
-from requirements_db.services import verify_scenarios
-from tradestudy.models import Study
-from tradestudy.services import run_study_inline
+from requirements_db.services import verify_scenarios, verify_with_reference_runs
+from tradestudy.models import RiskMatrix, Study
+from tradestudy.services import risk_summary, run_study_inline
 
 REFERENCE_STUDIES = ("Reference study", "Strategy comparison, AWD candidates")
 
@@ -46,3 +47,13 @@ class Command(BaseCommand):
         self.stdout.write(f"PSC scenarios: {len(made)} run, {len(failed)} failed")
         for verification in failed:
             self.stderr.write(f"  {verification.test_case.identifier}: {verification.scenario}")
+        # The simulated test cases are judged on the architecture the risk matrix prefers: the
+        # one the team would build.
+        matrix = RiskMatrix.objects.order_by("id").first()
+        preferred = risk_summary(matrix).preferred if matrix is not None else None
+        if preferred is not None:
+            judged = verify_with_reference_runs(preferred, only_outdated=not force)
+            passed = sum(v.verdict == "passed" for v in judged)
+            self.stdout.write(
+                f"Test cases judged on {preferred.name}: {len(judged)} ({passed} passed)"
+            )
