@@ -12,6 +12,7 @@ from django.utils import timezone
 from django.views.decorators.http import require_POST
 
 from tradestudy import jobs
+from tradestudy.analysis_forms import FastsimImportForm
 from tradestudy.choices import RunStatus
 from tradestudy.comparison import (
     comparison,
@@ -98,7 +99,11 @@ def architecture_new(request):
             jobs.submit_study(study, user=request.user)
         messages.success(request, f"architecture {architecture.name} created; study submitted")
         return redirect("tradestudy:study-detail", study.uuid)
-    return render(request, "tradestudy/architecture_form.html", {"form": form})
+    return render(
+        request,
+        "tradestudy/architecture_form.html",
+        {"form": form, "fastsim_form": FastsimImportForm()},
+    )
 
 
 @login_required
