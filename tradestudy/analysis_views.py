@@ -374,10 +374,10 @@ def sweep_charts(sweep: Sweep, table: dict) -> list[dict]:
 
 
 def _cell(value) -> str:
-    if value is None or value is False:
+    if value is None:
         return ""
-    if value is True:
-        return "yes"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
     if isinstance(value, float):
         return f"{value:.6g}"
     return str(value)
@@ -385,7 +385,12 @@ def _cell(value) -> str:
 
 def _display_rows(table: dict) -> list[dict]:
     pareto = table["columns"].index("pareto")
-    return [{"pareto": row[pareto], "cells": [_cell(v) for v in row]} for row in table["rows"]]
+    rows = []
+    for row in table["rows"]:
+        cells = [_cell(v) for v in row]
+        cells[pareto] = "yes" if row[pareto] else ""
+        rows.append({"pareto": row[pareto], "cells": cells})
+    return rows
 
 
 @login_required
