@@ -51,3 +51,25 @@ class AttachRunForm(forms.Form):
             f"{run.finished_at:%Y-%m-%d %H:%M}"
         )
         self.prefix = f"case-{test_case.pk}"
+
+
+class RequirementImportForm(forms.Form):
+    file = forms.FileField(
+        label="Requirement set (CSV or ReqIF)", help_text="as the export writes it"
+    )
+    file_format = forms.ChoiceField(
+        choices=[("", "from the file"), ("csv", "CSV"), ("reqif", "ReqIF")],
+        required=False,
+        label="Format",
+    )
+
+    def clean_file(self):
+        from requirements_db import interchange
+
+        upload = self.cleaned_data["file"]
+        try:
+            self.text = upload.read().decode("utf-8-sig")
+        except UnicodeDecodeError:
+            raise forms.ValidationError("must be UTF-8 text") from None
+        self.guessed = interchange.guess_format(upload.name or "", self.text)
+        return upload

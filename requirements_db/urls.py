@@ -9,6 +9,7 @@ app_name = "requirements_db"
 urlpatterns = [
     path("requirements/", views.dashboard, name="dashboard"),
     path("requirements/matrix/", views.matrix, name="matrix"),
+    path("requirements/import/", views.import_requirements, name="import"),
     path("requirements/scenarios/run/", views.run_all_scenarios, name="run-all-scenarios"),
     path("requirements/<int:pk>/", views.requirement_detail, name="requirement-detail"),
     path(

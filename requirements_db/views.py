@@ -11,8 +11,9 @@ from django.db.models import Q
 from django.shortcuts import get_object_or_404, redirect, render
 from django.views.decorators.http import require_POST
 
+from requirements_db import interchange
 from requirements_db.choices import VerificationStatus
-from requirements_db.forms import AttachRunForm, RequirementFilterForm
+from requirements_db.forms import AttachRunForm, RequirementFilterForm, RequirementImportForm
 from requirements_db.history import acting_as
 from requirements_db.models import Requirement, TestCase
 from requirements_db.services import (
@@ -26,7 +27,7 @@ from tradestudy.comparison import run_chart
 
 
 @login_required
-def dashboard(request):
+def dashboard(request, import_form=None):
     form = RequirementFilterForm(request.GET or None)
     statuses = all_requirement_statuses()
     counts = {status: 0 for status in VerificationStatus.values}
@@ -54,8 +55,29 @@ def dashboard(request):
             "rows": rows,
             "total": len(statuses),
             "scenario_cases": TestCase.objects.exclude(scenario="").count(),
+            "import_form": import_form or RequirementImportForm(),
         },
+        status=400 if import_form is not None else 200,
     )
+
+
+@login_required
+@require_POST
+def import_requirements(request):
+    """Create or update requirements, test legs and test cases from a CSV or ReqIF file, all
+    or nothing; a bad file's line or element is named next to the file field."""
+    form = RequirementImportForm(request.POST, request.FILES)
+    if form.is_valid():
+        file_format = form.cleaned_data["file_format"] or form.guessed
+        try:
+            counts = interchange.import_text(form.text, file_format, user=request.user)
+        except interchange.RequirementSetError as exc:
+            form.add_error("file", str(exc))
+        else:
+            summary = ", ".join(f"{key} {value}" for key, value in counts.items())
+            messages.success(request, f"imported: {summary}")
+            return redirect("requirements_db:dashboard")
+    return dashboard(request, import_form=form)
 
 
 @login_required
