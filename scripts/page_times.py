@@ -23,7 +23,16 @@ os.environ.setdefault("DJANGO_SETTINGS_MODULE", "evstudy.settings")
 
 def pages() -> list[tuple[str, str]]:
     from requirements_db.models import Requirement
-    from tradestudy.models import Architecture, RiskMatrix, Run, Study, TradeOffMatrix
+    from tradestudy.models import (
+        Architecture,
+        CalibrationJob,
+        RiskMatrix,
+        Run,
+        Study,
+        Sweep,
+        TradeOffMatrix,
+        ValidationRun,
+    )
 
     names = ["Architecture 1", "Architecture 2", "Architecture 3"]
     chosen = [a for a in Architecture.objects.order_by("name") if a.name.startswith(tuple(names))]
@@ -44,7 +53,19 @@ def pages() -> list[tuple[str, str]]:
         ("requirements filtered", "/requirements/?category=safety&status=verified&q=power"),
         ("traceability matrix", "/requirements/matrix/"),
         ("risk list", "/risk/"),
+        ("validation list", "/validations/"),
+        ("new validation", "/validations/new/"),
+        ("sweep list", "/sweeps/"),
+        ("new sweep", "/sweeps/new/"),
+        ("calibration list", "/calibrations/"),
+        ("new calibration", "/calibrations/new/"),
     ]
+    for sweep in Sweep.objects.order_by("-points")[:1]:
+        out.append((f"sweep page ({sweep.points} points)", f"/sweeps/{sweep.uuid}/"))
+    for job in ValidationRun.objects.filter(status="succeeded")[:1]:
+        out.append(("validation page", f"/validations/{job.pk}/"))
+    for job in CalibrationJob.objects.filter(status="succeeded")[:1]:
+        out.append(("calibration page", f"/calibrations/{job.pk}/"))
     if study is not None:
         out.append(("study page", f"/studies/{study.uuid}/"))
     if biggest is not None and biggest != study:
