@@ -38,6 +38,7 @@ from .serializers import (
     LINKS_SCHEMA,
     StrategyField,
     api_path,
+    runs_by_status,
     spec_strategy_field,
 )
 from .views import CSV_RESPONSE, IDEMPOTENCY_PARAMETER, STATUS_FILTER, UUID_PATTERN
@@ -719,10 +720,7 @@ class SweepSerializer(serializers.ModelSerializer):
 
     @extend_schema_field({"type": "object", "additionalProperties": {"type": "integer"}})
     def get_runs_by_status(self, obj) -> dict:
-        counts = {status_: 0 for status_ in RunStatus.values}
-        for status_ in obj.runs.values_list("status", flat=True):
-            counts[status_] += 1
-        return counts
+        return runs_by_status(obj.runs)
 
     @extend_schema_field(LINKS_SCHEMA)
     def get_links(self, obj) -> dict:

@@ -206,6 +206,14 @@ class FastsimUploadSerializer(FastsimImportSerializer):
 # Runs
 
 
+def runs_by_status(runs) -> dict[str, int]:
+    """How many of ``runs`` (a queryset) are in each status, every status present."""
+    counts = {status: 0 for status in RunStatus.values}
+    for status in runs.values_list("status", flat=True):
+        counts[status] += 1
+    return counts
+
+
 def run_links(run: Run) -> dict[str, str]:
     series = api_path("run-series", run.pk)
     return {
@@ -389,10 +397,7 @@ class StudySerializer(serializers.ModelSerializer):
         {"type": "object", "additionalProperties": {"type": "integer"}, "example": {"queued": 2}}
     )
     def get_runs_by_status(self, obj) -> dict:
-        counts = {status: 0 for status in RunStatus.values}
-        for status in obj.runs.values_list("status", flat=True):
-            counts[status] += 1
-        return counts
+        return runs_by_status(obj.runs)
 
     @extend_schema_field(LINKS_SCHEMA)
     def get_links(self, obj) -> dict:
