@@ -3,7 +3,8 @@
 import pytest
 from django.core.files.uploadedfile import SimpleUploadedFile
 
-from requirements_db.models import Requirement, TestCase, TestLeg, TestLog, Verification
+from requirements_db.models import TestLog, Verification
+from tests.requirements_factories import ivm60_requirement_and_case
 from tradestudy import jobs
 
 pytestmark = pytest.mark.django_db
@@ -11,29 +12,7 @@ pytestmark = pytest.mark.django_db
 
 @pytest.fixture
 def case(db):
-    requirement = Requirement.objects.create(
-        identifier="PSC-PERF-001",
-        title="IVM-60",
-        text="at most 6.5 s",
-        category="performance",
-        metric="ivm60_s",
-        comparator="<=",
-        threshold=6.5,
-        unit="s",
-    )
-    leg = TestLeg.objects.create(identifier="TL-PERF", name="Performance", kind="performance")
-    case = TestCase.objects.create(
-        identifier="TC-PERF-001",
-        title="IVM-60",
-        leg=leg,
-        test="ivm60",
-        metric="ivm60_s",
-        comparator="<=",
-        threshold=6.5,
-        unit="s",
-    )
-    case.requirements.set([requirement])
-    return case
+    return ivm60_requirement_and_case(6.5)[1]
 
 
 def test_it_judges_a_run_attached_to_a_test_case(api, case, architecture):

@@ -8,7 +8,7 @@ import pytest
 from django.contrib.auth import get_user_model
 
 from evstudy.api.models import Token
-from requirements_db.models import Requirement, TestCase, TestLeg
+from tests.requirements_factories import ivm60_requirement_and_case
 from tradestudy import jobs
 from tradestudy.models import Run
 
@@ -28,29 +28,7 @@ def call(live_server, key, method, path, body=None):
 
 @pytest.fixture
 def requirement(db):
-    requirement = Requirement.objects.create(
-        identifier="PSC-PERF-001",
-        title="IVM-60",
-        text="IVM-60 at most 7 s",
-        category="performance",
-        metric="ivm60_s",
-        comparator="<=",
-        threshold=7.0,
-        unit="s",
-    )
-    leg = TestLeg.objects.create(identifier="TL-PERF", name="Performance", kind="performance")
-    case = TestCase.objects.create(
-        identifier="TC-PERF-001",
-        title="IVM-60",
-        leg=leg,
-        test="ivm60",
-        metric="ivm60_s",
-        comparator="<=",
-        threshold=7.0,
-        unit="s",
-    )
-    case.requirements.set([requirement])
-    return requirement
+    return ivm60_requirement_and_case(7.0)[0]
 
 
 def test_it_runs_a_study_on_the_workers_and_verifies_a_requirement(
