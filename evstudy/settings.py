@@ -59,6 +59,7 @@ INSTALLED_APPS = [
     "rest_framework",
     "drf_spectacular",
     "evstudy.api",
+    "evstudy.projects",
     "evstudy.web",
     "tradestudy",
     "requirements_db",

@@ -5,6 +5,7 @@ from __future__ import annotations
 from django.core.exceptions import ValidationError
 from django.db import models
 
+from evstudy.projects.models import project_field
 from requirements_db.choices import (
     METRICS,
     Category,
@@ -75,6 +76,10 @@ class Requirement(MeasurableMixin):
     created_at = models.DateTimeField(auto_now_add=True)
     updated_at = models.DateTimeField(auto_now=True)
 
+    project = project_field()
+
+    project_path = "project"
+
     class Meta:
         ordering = ["identifier"]
 
@@ -104,6 +109,10 @@ class TestLeg(models.Model):
     kind = models.CharField(max_length=30, choices=TestLegKind)
     description = models.TextField(blank=True)
     order = models.PositiveIntegerField(default=0)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["order", "identifier"]
@@ -141,6 +150,8 @@ class TestCase(MeasurableMixin):
     requirements = models.ManyToManyField(Requirement, related_name="test_cases", blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
     updated_at = models.DateTimeField(auto_now=True)
+
+    project_path = "leg__project"
 
     class Meta:
         ordering = ["identifier"]

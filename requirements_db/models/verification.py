@@ -13,6 +13,7 @@ from __future__ import annotations
 from django.conf import settings
 from django.db import models
 
+from evstudy.projects.models import project_field
 from requirements_db.choices import Comparator, Verdict
 
 from .requirements import METRIC_CHOICES, TestCase
@@ -39,6 +40,10 @@ class TestLog(models.Model):
         settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
     )
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["-created_at", "name"]
@@ -93,6 +98,8 @@ class Verification(models.Model):
         settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
     )
     note = models.TextField(blank=True)
+
+    project_path = "test_case__leg__project"
 
     class Meta:
         ordering = ["-judged_at", "-id"]

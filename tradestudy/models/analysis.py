@@ -14,6 +14,7 @@ import numpy as np
 from django.conf import settings
 from django.db import models
 
+from evstudy.projects.models import project_field
 from simcore.logdata import LoggedDrive
 from tradestudy.choices import STRATEGY_CHOICES, RunStatus
 
@@ -46,6 +47,10 @@ class DriveLog(models.Model):
         settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
     )
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["-created_at", "name"]
@@ -137,6 +142,8 @@ class ValidationRun(AnalysisJob):
     overlay_names = models.JSONField(null=True, blank=True)
     overlays = models.BinaryField(null=True, blank=True, help_text="numpy savez_compressed")
 
+    project_path = "architecture__project"
+
     class Meta(AnalysisJob.Meta):
         constraints = [
             models.CheckConstraint(
@@ -190,6 +197,8 @@ class CalibrationJob(AnalysisJob):
         blank=True,
         related_name="calibrated_by",
     )
+
+    project_path = "architecture__project"
 
     class Meta(AnalysisJob.Meta):
         constraints = [

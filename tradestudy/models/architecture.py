@@ -8,6 +8,7 @@ from typing import Any
 from django.core.exceptions import ValidationError
 from django.db import models
 
+from evstudy.projects.models import project_field
 from simcore.errors import SpecError
 from simcore.spec import SCHEMA, SCHEMA_ID, parse_spec
 from tradestudy.choices import Axle, DriveUnitOrder
@@ -72,6 +73,10 @@ class Architecture(models.Model):
     )
     created_at = models.DateTimeField(auto_now_add=True)
     updated_at = models.DateTimeField(auto_now=True)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["name"]

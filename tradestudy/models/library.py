@@ -9,6 +9,7 @@ from __future__ import annotations
 from django.core.exceptions import ValidationError
 from django.db import models
 
+from evstudy.projects.models import project_field
 from tradestudy.choices import CycleSource
 from tradestudy.spec_fields import (
     SpecFragmentModel,
@@ -45,6 +46,11 @@ class DriveUnit(SpecFragmentModel):
     extra = extra_field()
     created_at = models.DateTimeField(auto_now_add=True)
 
+    project = project_field(shared=True)
+
+    project_path = "project"
+    project_shared = True
+
     class Meta:
         ordering = ["name", "peak_power_kw", "id"]
 
@@ -76,6 +82,11 @@ class VehicleBody(SpecFragmentModel):
     notes = notes_field()
     extra = extra_field()
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project = project_field(shared=True)
+
+    project_path = "project"
+    project_shared = True
 
     class Meta:
         ordering = ["name", "id"]
@@ -111,6 +122,11 @@ class Battery(SpecFragmentModel):
     extra = extra_field()
     created_at = models.DateTimeField(auto_now_add=True)
 
+    project = project_field(shared=True)
+
+    project_path = "project"
+    project_shared = True
+
     class Meta:
         ordering = ["name", "id"]
         verbose_name_plural = "batteries"
@@ -131,6 +147,11 @@ class DriveCycle(models.Model):
     speed_mps = models.JSONField(help_text="speeds, m/s, >= 0, one per time sample")
     grade = models.JSONField(null=True, blank=True, help_text="rise/run per sample, optional")
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project = project_field(shared=True)
+
+    project_path = "project"
+    project_shared = True
 
     class Meta:
         ordering = ["name"]

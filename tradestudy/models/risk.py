@@ -6,6 +6,7 @@ from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
+from evstudy.projects.models import project_field
 from tradestudy.choices import CriterionKind, Direction, Normalisation, RiskCategory
 
 from .architecture import Architecture
@@ -20,6 +21,10 @@ class RiskMatrix(models.Model):
     description = models.TextField(blank=True)
     architectures = models.ManyToManyField(Architecture, related_name="risk_matrices")
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["name"]
@@ -37,6 +42,8 @@ class RiskCase(models.Model):
     category = models.CharField(max_length=20, choices=RiskCategory, default=RiskCategory.OTHER)
     description = models.TextField(blank=True)
     order = models.PositiveIntegerField(default=0)
+
+    project_path = "matrix__project"
 
     class Meta:
         ordering = ["matrix", "order", "name"]
@@ -59,6 +66,8 @@ class RiskRating(models.Model):
     occurrence = models.PositiveSmallIntegerField(validators=RATING_VALIDATORS)
     detection = models.PositiveSmallIntegerField(validators=RATING_VALIDATORS)
     rationale = models.TextField(blank=True)
+
+    project_path = "risk_case__matrix__project"
 
     class Meta:
         ordering = ["risk_case", "architecture"]
@@ -103,6 +112,10 @@ class TradeOffMatrix(models.Model):
     )
     created_at = models.DateTimeField(auto_now_add=True)
 
+    project = project_field()
+
+    project_path = "project"
+
     class Meta:
         ordering = ["name"]
         verbose_name_plural = "trade-off matrices"
@@ -127,6 +140,8 @@ class TradeOffCriterion(models.Model):
     direction = models.CharField(max_length=10, choices=Direction)
     weight = models.FloatField(validators=[MinValueValidator(0)])
     order = models.PositiveIntegerField(default=0)
+
+    project_path = "matrix__project"
 
     class Meta:
         ordering = ["matrix", "order", "name"]
@@ -156,6 +171,8 @@ class TradeOffScore(models.Model):
     )
     value = models.FloatField()
     note = models.TextField(blank=True)
+
+    project_path = "criterion__matrix__project"
 
     class Meta:
         ordering = ["criterion", "architecture"]

@@ -17,6 +17,7 @@ from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
+from evstudy.projects.models import project_field
 from simcore.spec import STRATEGIES
 from tradestudy.choices import STRATEGY_CHOICES, RunStatus, SimTest
 
@@ -54,6 +55,10 @@ class Study(models.Model):
     created_at = models.DateTimeField(auto_now_add=True)
     started_at = models.DateTimeField(null=True, blank=True)
     finished_at = models.DateTimeField(null=True, blank=True)
+
+    project = project_field()
+
+    project_path = "project"
 
     class Meta:
         ordering = ["-created_at", "name"]
@@ -142,6 +147,8 @@ class Run(models.Model):
         related_name="+",
     )
 
+    project_path = "architecture__project"
+
     class Meta:
         ordering = ["-created_at"]
         constraints = [
@@ -174,6 +181,8 @@ class RunSeries(models.Model):
     samples = models.PositiveIntegerField()
     names = models.JSONField(help_text="series names in storage order")
     data = models.BinaryField(help_text="numpy savez_compressed archive")
+
+    project_path = "run__architecture__project"
 
     class Meta:
         ordering = ["run", "part"]

@@ -54,6 +54,8 @@ class Sweep(models.Model):
     started_at = models.DateTimeField(null=True, blank=True)
     finished_at = models.DateTimeField(null=True, blank=True)
 
+    project_path = "architecture__project"
+
     class Meta:
         ordering = ["-created_at", "name"]
         constraints = [

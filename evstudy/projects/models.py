@@ -1,0 +1,96 @@
+"""Projects and memberships.
+
+A project holds a team's architectures, studies, risk and trade-off matrices, requirements, test
+plan and evidence. Members have one role each:
+
+- viewer: reads everything in the project (pages, API, results, exports);
+- editor: a viewer who also creates, changes and deletes the project's objects and submits
+  simulations; a job or a piece of evidence is deleted by its creator or an owner;
+- owner: an editor who also manages the members and the project itself.
+
+Library items (drive units, bodies, batteries, cycles) either belong to a project or, with no
+project, to the shared library that every signed-in user reads and only superusers change.
+Superusers act as owners of every project.
+"""
+
+from __future__ import annotations
+
+from django.conf import settings
+from django.db import models
+
+DEFAULT_PROJECT_NAME = "Default project"
+
+
+class Role(models.TextChoices):
+    VIEWER = "viewer", "viewer"
+    EDITOR = "editor", "editor"
+    OWNER = "owner", "owner"
+
+
+# What each role includes: an owner may do what an editor may, an editor what a viewer may.
+RANK = {Role.VIEWER: 1, Role.EDITOR: 2, Role.OWNER: 3}
+
+
+class Project(models.Model):
+    name = models.CharField(max_length=200, unique=True)
+    description = models.TextField(blank=True)
+    created_at = models.DateTimeField(auto_now_add=True)
+    members = models.ManyToManyField(
+        settings.AUTH_USER_MODEL, through="Membership", related_name="projects"
+    )
+
+    class Meta:
+        ordering = ["name"]
+
+    def __str__(self) -> str:
+        return self.name
+
+
+class Membership(models.Model):
+    project = models.ForeignKey(Project, on_delete=models.CASCADE, related_name="memberships")
+    user = models.ForeignKey(
+        settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="memberships"
+    )
+    role = models.CharField(max_length=10, choices=Role)
+    created_at = models.DateTimeField(auto_now_add=True)
+
+    class Meta:
+        ordering = ["project", "user__username"]
+        constraints = [
+            models.UniqueConstraint(fields=["project", "user"], name="one_membership_per_user")
+        ]
+
+    def __str__(self) -> str:
+        return f"{self.user} is {self.role} of {self.project}"
+
+
+def default_project() -> Project:
+    """The project that objects made without one go to (management commands, the admin, a
+    single-team installation); made on first use."""
+    project, _ = Project.objects.get_or_create(name=DEFAULT_PROJECT_NAME)
+    return project
+
+
+def default_project_id() -> int:
+    return default_project().pk
+
+
+def project_field(*, shared: bool = False) -> models.ForeignKey:
+    """The ``project`` foreign key of a project-owned model. ``shared``: no project means the
+    shared library (library items only)."""
+    if shared:
+        return models.ForeignKey(
+            Project,
+            on_delete=models.PROTECT,
+            null=True,
+            blank=True,
+            related_name="+",
+            help_text="the project that owns it; empty for the shared library",
+        )
+    return models.ForeignKey(
+        Project,
+        on_delete=models.PROTECT,
+        default=default_project_id,
+        related_name="+",
+        help_text="the project that owns it",
+    )
