@@ -232,9 +232,15 @@ REST_FRAMEWORK = {
         # The browser pages call the API with the session of the signed-in user.
         "rest_framework.authentication.SessionAuthentication",
     ],
-    "DEFAULT_PERMISSION_CLASSES": ["rest_framework.permissions.IsAuthenticated"],
+    "DEFAULT_PERMISSION_CLASSES": [
+        "rest_framework.permissions.IsAuthenticated",
+        "evstudy.api.permissions.ProjectRole",
+    ],
     "DEFAULT_PAGINATION_CLASS": "evstudy.api.pagination.PageNumberPagination",
-    "DEFAULT_FILTER_BACKENDS": ["evstudy.api.filters.QueryParamFilterBackend"],
+    "DEFAULT_FILTER_BACKENDS": [
+        "evstudy.api.filters.ProjectFilterBackend",
+        "evstudy.api.filters.QueryParamFilterBackend",
+    ],
     "DEFAULT_RENDERER_CLASSES": [
         "rest_framework.renderers.JSONRenderer",
         "rest_framework.renderers.BrowsableAPIRenderer",

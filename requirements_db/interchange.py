@@ -74,22 +74,26 @@ class InterchangeError(RequirementSetError):
 # The requirement set of the database
 
 
-def export_set() -> dict[str, list[dict[str, Any]]]:
-    """Every requirement, test leg and test case as a requirement-set dict, in a fixed order."""
+def export_set(project: Any = None) -> dict[str, list[dict[str, Any]]]:
+    """Every requirement, test leg and test case (of ``project``, an id, when given) as a
+    requirement-set dict, in a fixed order."""
+
+    def of(model: type) -> Any:
+        rows = model.objects.all()
+        return rows if project is None else rows.filter(**{model.project_path: project})
+
     requirements = []
-    for req in Requirement.objects.select_related("parent").order_by("identifier"):
+    for req in of(Requirement).select_related("parent").order_by("identifier"):
         item = {"identifier": req.identifier, "parent": req.parent.identifier if req.parent else ""}
         item.update({name: getattr(req, name) for name in REQUIREMENT_FIELDS})
         requirements.append(item)
     legs = [
         {"identifier": leg.identifier, **{name: getattr(leg, name) for name in TEST_LEG_FIELDS}}
-        for leg in TestLeg.objects.order_by("order", "identifier")
+        for leg in of(TestLeg).order_by("order", "identifier")
     ]
     cases = []
     for case in (
-        TestCase.objects.select_related("leg")
-        .prefetch_related("requirements")
-        .order_by("identifier")
+        of(TestCase).select_related("leg").prefetch_related("requirements").order_by("identifier")
     ):
         item = {
             "identifier": case.identifier,
@@ -103,9 +107,14 @@ def export_set() -> dict[str, list[dict[str, Any]]]:
 
 
 @transaction.atomic
-def import_set(data: dict, *, where: Any = None, user: Any = None, actor: str = "") -> dict:
-    """Apply an interchange requirement set (all or nothing); the change counts."""
-    return apply_requirement_set(data, actor=actor or "import", user=user, where=where)
+def import_set(
+    data: dict, *, where: Any = None, user: Any = None, actor: str = "", project: Any = None
+) -> dict:
+    """Apply an interchange requirement set (all or nothing) to ``project``; the change
+    counts."""
+    return apply_requirement_set(
+        data, actor=actor or "import", user=user, where=where, project=project
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -561,21 +570,24 @@ def from_reqif(text: str) -> tuple[dict, dict[tuple[str, int], str]]:
 # Files
 
 
-def export_text(format_: str) -> str:
-    """The database's requirement set as CSV or ReqIF text."""
-    data = export_set()
+def export_text(format_: str, project: Any = None) -> str:
+    """The database's (or one project's) requirement set as CSV or ReqIF text."""
+    data = export_set(project)
     return to_csv(data) if format_ == "csv" else to_reqif(data)
 
 
-def import_text(text: str, format_: str, *, user: Any = None, actor: str = "") -> dict:
-    """Read and apply a CSV or ReqIF file, all or nothing; InterchangeError names the line or
-    element at fault."""
+def import_text(
+    text: str, format_: str, *, user: Any = None, actor: str = "", project: Any = None
+) -> dict:
+    """Read and apply a CSV or ReqIF file to ``project``, all or nothing; InterchangeError
+    names the line or element at fault."""
     data, located = from_csv(text) if format_ == "csv" else from_reqif(text)
     return import_set(
         data,
         where=lambda kind, index: located.get((kind, index), f"{kind}[{index}]"),
         user=user,
         actor=actor,
+        project=project,
     )
 
 

@@ -35,6 +35,8 @@ from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.db.models import Max, OuterRef, Subquery
 
+from evstudy.projects import access
+from evstudy.projects.models import Project
 from evstudy.sync import sync_row
 from requirements_db.choices import (
     METRICS,
@@ -281,14 +283,18 @@ def verify_with_scenario(test_case: TestCase, *, user: Any = None, note: str = "
     return verification
 
 
-def verify_scenarios(*, user: Any = None, only_outdated: bool = True) -> list[Verification]:
-    """Run the scenario of every test case that names one; return the new evidence.
+def verify_scenarios(
+    *, user: Any = None, only_outdated: bool = True, test_cases: Any = None
+) -> list[Verification]:
+    """Run the scenario of every test case (of ``test_cases``, a queryset, when given) that
+    names one; return the new evidence.
 
     With ``only_outdated`` a test case whose newest evidence is a current scenario verdict is
     skipped, so running this twice in a row runs nothing the second time.
     """
     made = []
-    for test_case in TestCase.objects.exclude(scenario="").order_by("identifier"):
+    base = TestCase.objects.all() if test_cases is None else test_cases
+    for test_case in base.exclude(scenario="").order_by("identifier"):
         if only_outdated:
             evidence = case_evidence(test_case)
             current = evidence.verification is not None and not evidence.stale_reasons
@@ -540,17 +546,23 @@ def status_counts(requirements: Iterable[Requirement] | None = None) -> dict[str
     return counts
 
 
-def all_requirement_statuses() -> dict[int, RequirementStatus]:
-    """requirement_status of every requirement, computed together in a fixed number of queries.
+def all_requirement_statuses(requirements: Any = None) -> dict[int, RequirementStatus]:
+    """requirement_status of every requirement (of ``requirements``, a queryset, when given:
+    one project's), computed together in a fixed number of queries.
 
     The same rule as requirement_status (the tests hold the two equal); the dashboard and the
     traceability matrix use this so that their cost does not grow with one query per row.
     """
     index = EvidenceIndex()
-    requirements = {r.pk: r for r in Requirement.objects.order_by("identifier")}
+    case_rows = TestCase.objects.all()
+    if requirements is None:
+        requirements = Requirement.objects.all()
+    else:
+        case_rows = case_rows.filter(requirements__in=requirements).distinct()
+    requirements = {r.pk: r for r in requirements.order_by("identifier")}
     newest = Verification.objects.filter(test_case=OuterRef("pk")).order_by("-judged_at", "-id")
     cases = list(
-        TestCase.objects.order_by("identifier")
+        case_rows.order_by("identifier")
         .annotate(newest_id=Subquery(newest.values("id")[:1]))
         .prefetch_related("requirements")
     )
@@ -573,7 +585,8 @@ def all_requirement_statuses() -> dict[int, RequirementStatus]:
         reasons = staleness(verification, index) if verification else []
         evidence = CaseEvidence(case, verification, reasons)
         for requirement in case.requirements.all():
-            evidence_of[requirement.pk].append(evidence)
+            if requirement.pk in evidence_of:
+                evidence_of[requirement.pk].append(evidence)
     children: dict[int | None, list[Requirement]] = {}
     for requirement in requirements.values():
         children.setdefault(requirement.parent_id, []).append(requirement)
@@ -669,9 +682,13 @@ def apply_requirement_set(
     actor: str = "load_requirement_set",
     user: Any = None,
     where: Any = None,
+    project: Any = None,
 ) -> dict:
     """Create or update the requirements, legs and cases of a requirement-set dict (the
     fixture file's shape), keyed by identifier; return change counts.
+
+    ``project`` (a Project or an id): new rows go there, identifiers are looked up there, and an
+    identifier another project holds is refused; None: the default project for new rows.
 
     All or nothing: a row that is refused (full_clean) or a reference to an identifier that is
     neither in the set nor in the database raises RequirementSetError, naming the item by
@@ -684,14 +701,30 @@ def apply_requirement_set(
     def note(created: bool, changed: bool) -> None:
         counts["created" if created else "changed"] += int(created or changed)
 
+    owner = None
+    if project is not None:
+        owner = project if isinstance(project, Project) else Project.objects.get(pk=project)
+
     def synced(kind: str, index: int, model: type, item: dict, values: dict):
+        if owner is not None:
+            existing = model.objects.filter(identifier=item["identifier"]).first()
+            if existing is not None and access.project_id_of(existing) != owner.pk:
+                raise RequirementSetError(
+                    where(kind, index),
+                    f"identifier: {item['identifier']!r} belongs to another project",
+                )
+            if model.project_path == "project":
+                values = {**values, "project": owner}
         try:
             return sync_row(model, {"identifier": item["identifier"]}, values)
         except ValidationError as exc:
             raise RequirementSetError(where(kind, index), _messages(exc)) from None
 
     def lookup(kind: str, index: int, model: type, known: dict, identifier: str, field: str):
-        row = known.get(identifier) or model.objects.filter(identifier=identifier).first()
+        rows = model.objects.filter(identifier=identifier)
+        if owner is not None:
+            rows = rows.filter(**{model.project_path: owner})
+        row = known.get(identifier) or rows.first()
         if row is None:
             raise RequirementSetError(
                 where(kind, index), f"{field}: no {model._meta.verbose_name} {identifier!r}"

@@ -49,10 +49,18 @@ def store_drive_log(
     description: str = "",
     file_name: str = "",
     user: Any = None,
+    project: Any = None,
 ) -> DriveLog:
-    """Save a parsed logged drive (simcore.logdata.parse_log_csv) compactly."""
+    """Save a parsed logged drive (simcore.logdata.parse_log_csv) compactly, in ``project``
+    (a Project or an id; default the architecture's, else the default project)."""
+    if project is None and architecture is not None:
+        project = architecture.project_id
+    extra = {}
+    if project is not None:
+        extra["project_id"] = getattr(project, "pk", project)
     row = DriveLog.from_logged_drive(
         log,
+        **extra,
         architecture=architecture,
         description=description,
         file_name=file_name[:255],
@@ -356,7 +364,7 @@ def execute_calibration(claim: jobs.Claim) -> bool:
 
         document = dict(result.document)
         document["name"] = calibrated_name(job.architecture.name, timezone.localdate(), job.name)
-        version = architecture_from_spec(document)
+        version = architecture_from_spec(document, project=job.architecture.project_id)
         version.derived_from = job.architecture
         version.save(update_fields=["derived_from"])
         return {"calibrated_architecture": version}

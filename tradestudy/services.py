@@ -14,7 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from django.db import transaction
+from django.db.models import Q
 
+from evstudy.projects.models import Project
 from evstudy.sync import sync_row
 from simcore.cycles import BUILTIN_CYCLES, load_cycle_csv
 from simcore.spec import parse_spec
@@ -43,24 +45,30 @@ from tradestudy.spec_fields import SpecFragmentModel
 
 
 def library_row(
-    model: type[SpecFragmentModel], fragment: dict, label: str | None = None
+    model: type[SpecFragmentModel],
+    fragment: dict,
+    label: str | None = None,
+    project: int | None = None,
 ) -> SpecFragmentModel:
     """The library row whose spec fragment equals ``fragment``; created if there is none.
 
     Rows are shared: the same drive unit in two architectures is one row. A difference in any
     key (or in the notes) makes a separate row, so each architecture keeps its exact document.
+    Only rows of ``project`` (an id) or of the shared library are candidates; a new row goes to
+    ``project`` (the shared library when None).
     """
     values = model.values_from_fragment(fragment)
     # Narrow the candidates on one indexed-enough column, then compare whole fragments.
     key = {"drive_unit": "peak_power_kw", "body": "mass_kg", "battery": "capacity_kwh"}[
         model.spec_section
     ]
-    for row in model.objects.filter(**{key: values[key]}).order_by("id"):
+    candidates = model.objects.filter(Q(project_id=project) | Q(project__isnull=True))
+    for row in candidates.filter(**{key: values[key]}).order_by("id"):
         if row.to_spec_fragment() == fragment:
             return row
     if label is not None:
         values["name"] = label
-    row = model(**values)
+    row = model(**values, project_id=project)
     row.full_clean()
     row.save()
     return row
@@ -82,24 +90,36 @@ def _document_extra(document: dict) -> dict:
 
 @transaction.atomic
 def architecture_from_spec(
-    document: dict, *, architecture: Architecture | None = None
+    document: dict,
+    *,
+    architecture: Architecture | None = None,
+    project: Project | int | None = None,
 ) -> Architecture:
     """Create an architecture from a vehicle-spec/1 document (or replace ``architecture``'s).
 
     The document is validated with simcore.spec.parse_spec first (SpecError names the field);
-    body, battery and drive units reuse identical library rows or create new ones. The
-    document is not modified, and ``to_spec()`` of the result returns an equal document.
+    body, battery and drive units reuse identical library rows of the project or the shared
+    library, or create new ones in the project. The document is not modified, and
+    ``to_spec()`` of the result returns an equal document. ``project``: where a new
+    architecture goes (the default project when None; its library rows then go to the shared
+    library); a replaced one keeps its project.
     """
     parse_spec(document)
+    if isinstance(project, Project):
+        project = project.pk
+    if architecture is not None:
+        project = architecture.project_id
     name = document["name"]
-    body = library_row(VehicleBody, document["body"], label=name)
+    body = library_row(VehicleBody, document["body"], label=name, project=project)
     battery = None
     if "battery" in document and document["battery"] is not None:
-        battery = library_row(Battery, document["battery"], label=f"{name} battery")
+        battery = library_row(
+            Battery, document["battery"], label=f"{name} battery", project=project
+        )
     units: dict[str, DriveUnit] = {}
     for item in document["drive_units"]:
         fragment = {k: v for k, v in item.items() if k != "axle"}
-        units[item["axle"]] = library_row(DriveUnit, fragment)
+        units[item["axle"]] = library_row(DriveUnit, fragment, project=project)
     axles = [item["axle"] for item in document["drive_units"]]
     order = (
         DriveUnitOrder.REAR_FIRST
@@ -120,6 +140,8 @@ def architecture_from_spec(
     }
     if architecture is None:
         architecture = Architecture(**values)
+        if project is not None:
+            architecture.project_id = project
     else:
         for field, value in values.items():
             setattr(architecture, field, value)

@@ -1,12 +1,14 @@
 """The API's error bodies: every 4xx names what it is about.
 
 Validation errors already map field -> messages (DRF). Authentication errors also name the
-``Authorization`` header, a deletion refused because other rows depend on the object answers
-409 naming them, and a model ValidationError raised below a serializer keeps its fields.
+``Authorization`` header, a refusal by the project roles (403) says which role in which project
+is needed, a deletion refused because other rows depend on the object answers 409 naming them,
+and a model ValidationError raised below a serializer keeps its fields.
 """
 
 from __future__ import annotations
 
+from django.core.exceptions import PermissionDenied as DjangoPermissionDenied
 from django.core.exceptions import ValidationError as DjangoValidationError
 from django.db.models import ProtectedError
 from django.http import JsonResponse
@@ -14,6 +16,8 @@ from django.views import defaults
 from rest_framework import exceptions, status
 from rest_framework.response import Response
 from rest_framework.views import exception_handler as drf_exception_handler
+
+from evstudy.projects.access import ProjectChoiceError
 
 
 def validation_error_body(error: DjangoValidationError) -> dict[str, list[str]]:
@@ -29,6 +33,11 @@ def validation_error_body(error: DjangoValidationError) -> dict[str, list[str]]:
 def exception_handler(exc, context):
     if isinstance(exc, DjangoValidationError):
         exc = exceptions.ValidationError(validation_error_body(exc))
+    if isinstance(exc, ProjectChoiceError):
+        exc = exceptions.ValidationError({"project": [str(exc)]})
+    if isinstance(exc, DjangoPermissionDenied):
+        # the role rules' message says which role in which project is needed
+        exc = exceptions.PermissionDenied(str(exc) or None)
     if isinstance(exc, ProtectedError):
         blocking = sorted({str(obj._meta.verbose_name_plural) for obj in exc.protected_objects})
         return Response(

@@ -16,6 +16,8 @@ from typing import Any
 from rest_framework import exceptions
 from rest_framework.filters import BaseFilterBackend
 
+from evstudy.projects import access
+
 TRUE = ("true", "1", "yes")
 FALSE = ("false", "0", "no")
 
@@ -103,3 +105,13 @@ class QueryParamFilterBackend(BaseFilterBackend):
                 }
             )
         return parameters
+
+
+class ProjectFilterBackend(BaseFilterBackend):
+    """Only what the user may see: every list and every object lookup (``get_object``) of a
+    project-owned model goes through this, so an outsider's request for an object is a 404."""
+
+    def filter_queryset(self, request, queryset, view):
+        if access.is_scoped(queryset.model):
+            return access.visible(queryset, request.user)
+        return queryset

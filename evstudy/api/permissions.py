@@ -1,14 +1,30 @@
-"""Permissions: every signed-in user reads and submits; a job or a piece of evidence is
-deleted only by whoever made it, or by staff."""
+"""Permissions of the API: the project roles (evstudy.projects.access).
 
-from rest_framework import permissions
+Reading needs membership, which the querysets already enforce (evstudy.api.filters
+ProjectFilterBackend: an outsider gets 404). Any other method on an object needs the editor
+role in its project; a job or a piece of evidence (``delete_own = True`` on its viewset) is
+deleted by its creator or an owner. New objects are checked where the project they go to is
+known: evstudy.api.serializers.ScopedModelSerializer and each submission endpoint.
+"""
+
+from __future__ import annotations
+
+from rest_framework import exceptions, permissions
+
+from evstudy.projects import access
 
 
-class DeleteOwnOrStaff(permissions.BasePermission):
-    message = "only its creator or staff may delete it"
-
+class ProjectRole(permissions.BasePermission):
     def has_object_permission(self, request, view, obj) -> bool:
-        if request.method != "DELETE":
+        if request.method in permissions.SAFE_METHODS or not access.is_scoped(type(obj)):
             return True
-        owner_id = getattr(obj, "created_by_id", None)
-        return bool(request.user.is_staff or (owner_id and owner_id == request.user.id))
+        user = request.user
+        if request.method == "DELETE" and getattr(view, "delete_own", False):
+            access.require_object(user, obj, access.READ)
+            if user.is_superuser or access.may_delete_own(user, obj):
+                return True
+            raise exceptions.PermissionDenied(
+                "only its creator (an editor) or an owner of the project may delete it"
+            )
+        access.require_object(user, obj, getattr(view, "write_role", access.WRITE))
+        return True

@@ -4,6 +4,7 @@ from django.urls import path
 from drf_spectacular.views import SpectacularAPIView
 from rest_framework.routers import DefaultRouter
 
+from evstudy.projects.api import ROUTES as PROJECT_ROUTES
 from requirements_db.api.views import ROUTES as REQUIREMENT_ROUTES
 from tradestudy.api.analysis import ROUTES as ANALYSIS_ROUTES
 from tradestudy.api.views import ROUTES as TRADESTUDY_ROUTES
@@ -11,7 +12,12 @@ from tradestudy.api.views import ROUTES as TRADESTUDY_ROUTES
 app_name = "api"
 
 router = DefaultRouter()
-for prefix, viewset, basename in (*TRADESTUDY_ROUTES, *ANALYSIS_ROUTES, *REQUIREMENT_ROUTES):
+for prefix, viewset, basename in (
+    *PROJECT_ROUTES,
+    *TRADESTUDY_ROUTES,
+    *ANALYSIS_ROUTES,
+    *REQUIREMENT_ROUTES,
+):
     router.register(prefix, viewset, basename=basename)
 
 urlpatterns = [

@@ -76,6 +76,8 @@ def visible(queryset: QuerySet, user, role: str = READ) -> QuerySet:
 
 def project_id_of(obj: Model) -> int | None:
     """The id of the project ``obj`` belongs to (None for the shared library)."""
+    if isinstance(obj, Project):
+        return obj.pk
     *hops, last = type(obj).project_path.split("__")
     for hop in hops:
         obj = getattr(obj, hop)

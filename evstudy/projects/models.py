@@ -39,11 +39,17 @@ class Project(models.Model):
         settings.AUTH_USER_MODEL, through="Membership", related_name="projects"
     )
 
+    # evstudy.projects.access: a project is seen by its members and managed by its owners
+    project_path = "pk"
+
     class Meta:
         ordering = ["name"]
 
     def __str__(self) -> str:
         return self.name
+
+    def owner_count(self) -> int:
+        return self.memberships.filter(role=Role.OWNER).count()
 
 
 class Membership(models.Model):
@@ -53,6 +59,8 @@ class Membership(models.Model):
     )
     role = models.CharField(max_length=10, choices=Role)
     created_at = models.DateTimeField(auto_now_add=True)
+
+    project_path = "project"
 
     class Meta:
         ordering = ["project", "user__username"]

@@ -6,7 +6,12 @@ from django.urls import reverse
 from drf_spectacular.utils import extend_schema_field
 from rest_framework import serializers
 
-from evstudy.api.serializers import ModelCleanSerializer
+from evstudy.api.serializers import (
+    ModelCleanSerializer,
+    ScopedModelSerializer,
+    ScopedPrimaryKeyRelatedField,
+    project_choice_field,
+)
 from requirements_db.models import (
     ChangeRecord,
     Requirement,
@@ -21,7 +26,7 @@ from tradestudy.models import Run, ValidationRun
 
 class RequirementSerializer(ModelCleanSerializer):
     status = serializers.SerializerMethodField(help_text="verified, failed, not_verified, stale")
-    test_cases = serializers.PrimaryKeyRelatedField(many=True, read_only=True)
+    test_cases = ScopedPrimaryKeyRelatedField(many=True, read_only=True)
     links = serializers.SerializerMethodField()
 
     class Meta:
@@ -55,7 +60,7 @@ class TestLegSerializer(ModelCleanSerializer):
 
 
 class TestCaseSerializer(ModelCleanSerializer):
-    requirements = serializers.PrimaryKeyRelatedField(
+    requirements = ScopedPrimaryKeyRelatedField(
         many=True, queryset=Requirement.objects.all(), required=False
     )
 
@@ -64,14 +69,14 @@ class TestCaseSerializer(ModelCleanSerializer):
         fields = "__all__"
 
 
-class ChangeRecordSerializer(serializers.ModelSerializer):
+class ChangeRecordSerializer(ScopedModelSerializer):
     class Meta:
         model = ChangeRecord
         fields = ["id", "action", "changes", "changed_by_name", "changed_at"]
         read_only_fields = fields
 
 
-class TestLogSerializer(serializers.ModelSerializer):
+class TestLogSerializer(ScopedModelSerializer):
     class Meta:
         model = TestLog
         fields = "__all__"
@@ -88,19 +93,18 @@ class TestLogSerializer(serializers.ModelSerializer):
 
 class TestLogUploadSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200)
+    project = project_choice_field()
     description = serializers.CharField(required=False, allow_blank=True, default="")
     architecture = serializers.IntegerField(required=False, allow_null=True, default=None)
     file = serializers.FileField(help_text="CSV with columns metric,value or a JSON object")
 
 
-class VerificationSerializer(serializers.ModelSerializer):
-    run = serializers.PrimaryKeyRelatedField(
-        queryset=Run.objects.all(), required=False, allow_null=True
-    )
-    test_log = serializers.PrimaryKeyRelatedField(
+class VerificationSerializer(ScopedModelSerializer):
+    run = ScopedPrimaryKeyRelatedField(queryset=Run.objects.all(), required=False, allow_null=True)
+    test_log = ScopedPrimaryKeyRelatedField(
         queryset=TestLog.objects.all(), required=False, allow_null=True
     )
-    validation = serializers.PrimaryKeyRelatedField(
+    validation = ScopedPrimaryKeyRelatedField(
         queryset=ValidationRun.objects.all(), required=False, allow_null=True
     )
     # Blank for scenario evidence; declared because a read-only model field loses allow_blank
@@ -177,6 +181,7 @@ class VerificationSerializer(serializers.ModelSerializer):
 
 class RequirementImportSerializer(serializers.Serializer):
     file = serializers.FileField(help_text="a CSV or ReqIF file as the export writes it")
+    project = project_choice_field()
     file_format = serializers.ChoiceField(
         choices=["csv", "reqif"],
         required=False,

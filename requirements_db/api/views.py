@@ -16,8 +16,9 @@ from rest_framework.renderers import BaseRenderer, JSONRenderer
 from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
-from evstudy.api.permissions import DeleteOwnOrStaff
 from evstudy.api.renderers import CSVRenderer
+from evstudy.api.serializers import target_project_id
+from evstudy.projects import access
 from requirements_db import interchange
 from requirements_db.choices import (
     Category,
@@ -132,6 +133,23 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
             )
         }
     )
+    def _project_read(self) -> int:
+        """The ``?project=`` to read (one of the user's projects), or the only one they see."""
+        raw = self.request.query_params.get("project")
+        mine = access.projects_for(self.request.user)
+        if raw in (None, ""):
+            ids = list(mine.values_list("pk", flat=True)[:2])
+            if len(ids) != 1:
+                raise ValidationError({"project": ["required: name one of your projects"]})
+            return ids[0]
+        try:
+            pk = Filter("pk", int).parse(raw)
+        except ValueError as exc:
+            raise ValidationError({"project": [str(exc)]}) from None
+        if not mine.filter(pk=pk).exists():
+            raise ValidationError({"project": [f"no project {pk} among yours"]})
+        return pk
+
     @action(detail=False, url_path="status-counts", pagination_class=None)
     def status_counts(self, request):
         """How many requirements are verified, failed, not verified and stale."""
@@ -144,7 +162,12 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
                 OpenApiTypes.STR,
                 enum=["json", "csv", "reqif"],
                 description="json (the requirement-set dict), csv or reqif (ReqIF 1.2 XML)",
-            )
+            ),
+            OpenApiParameter(
+                "project",
+                OpenApiTypes.INT,
+                description="the project whose set it is (default: your only project)",
+            ),
         ],
         responses={
             200: OpenApiResponse(OpenApiTypes.OBJECT, "requirements, test_legs, test_cases"),
@@ -161,7 +184,7 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
     def export(self, request):
         """Every requirement, test leg and test case (with their links) as JSON, CSV or ReqIF;
         what POST .../import/ reads back."""
-        data = interchange.export_set()
+        data = interchange.export_set(self._project_read())
         renderer = request.accepted_renderer.format
         stamp = timezone.localdate().isoformat()
         if renderer == "csv":
@@ -194,7 +217,9 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
         """Create or update requirements, test legs and test cases from a CSV or ReqIF file,
         keyed by identifier; all or nothing: a bad file names the line or element, and nothing
         is written."""
-        upload = s.RequirementImportSerializer(data=request.data)
+        upload = s.RequirementImportSerializer(
+            data=request.data, context=self.get_serializer_context()
+        )
         upload.is_valid(raise_exception=True)
         data = upload.validated_data
         try:
@@ -205,7 +230,8 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
             data["file"].name or "", text
         )
         try:
-            counts = interchange.import_text(text, file_format, user=request.user)
+            project = target_project_id(request, data["project"])
+            counts = interchange.import_text(text, file_format, user=request.user, project=project)
         except interchange.RequirementSetError as exc:
             raise ValidationError({"file": [str(exc)]}) from None
         return Response(counts)
@@ -290,6 +316,7 @@ class TestLogViewSet(
 ):
     queryset = TestLog.objects.all()
     serializer_class = s.TestLogSerializer
+    delete_own = True  # evidence: deleted by its uploader or an owner
     query_filters = {"architecture": Filter("architecture_id", int)}
 
     def perform_create(self, serializer):
@@ -302,14 +329,20 @@ class TestLogViewSet(
     @action(detail=False, methods=["post"], parser_classes=[parsers.MultiPartParser])
     def upload(self, request):
         """Upload a test log file (CSV metric,value or JSON); errors name the line."""
-        upload = s.TestLogUploadSerializer(data=request.data)
+        upload = s.TestLogUploadSerializer(data=request.data, context=self.get_serializer_context())
         upload.is_valid(raise_exception=True)
         data = upload.validated_data
         architecture = None
         if data["architecture"] is not None:
-            architecture = Architecture.objects.filter(pk=data["architecture"]).first()
+            visible = access.visible(Architecture.objects.all(), request.user)
+            architecture = visible.filter(pk=data["architecture"]).first()
             if architecture is None:
                 raise ValidationError({"architecture": [f"no architecture {data['architecture']}"]})
+        related = [architecture] if architecture is not None else []
+        project = target_project_id(request, data["project"], related=related)
+        errors = access.check_same_project(project, {"architecture": architecture})
+        if errors:
+            raise ValidationError(errors)
         try:
             text = data["file"].read().decode("utf-8-sig")
             values = parse_test_log(text, data["file"].name or "")
@@ -318,6 +351,7 @@ class TestLogViewSet(
         except TestLogError as exc:
             raise ValidationError({"file": [str(exc)]}) from None
         log = TestLog.objects.create(
+            project_id=project,
             name=data["name"],
             description=data["description"],
             values=values,
@@ -346,7 +380,7 @@ class VerificationViewSet(
         "test_case", "run__architecture", "test_log", "validation__architecture"
     )
     serializer_class = s.VerificationSerializer
-    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    delete_own = True  # jobs and evidence: deleted by their creator or an owner
     query_filters = {
         "test_case": Filter("test_case_id", int),
         "requirement": Filter("test_case__requirements__id", int),

@@ -8,6 +8,7 @@ from rest_framework.test import APIClient
 
 from evstudy.api.models import Token
 from tests.jobs.conftest import vehicle_document
+from tests.members import join
 from tradestudy import jobs
 from tradestudy.runner import InProcessRunner
 from tradestudy.services import architecture_from_spec
@@ -23,12 +24,14 @@ def client_for(user) -> APIClient:
 
 @pytest.fixture
 def owner(db):
-    return get_user_model().objects.create_user("owner")
+    """An editor of the default project, who makes the objects of a test."""
+    return join(get_user_model().objects.create_user("owner"))
 
 
 @pytest.fixture
 def member(db):
-    return get_user_model().objects.create_user("member")
+    """Another editor of the default project."""
+    return join(get_user_model().objects.create_user("member"))
 
 
 @pytest.fixture

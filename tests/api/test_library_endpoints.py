@@ -2,6 +2,7 @@
 
 import pytest
 
+from evstudy.projects.models import default_project
 from requirements_db.models import Requirement, TestCase, TestLeg
 from tests.api.base import CreateTests, DeleteTests, ListGetTests, UpdateTests
 from tradestudy.models import (
@@ -29,7 +30,7 @@ class TestDriveUnits(ListGetTests, CreateTests, UpdateTests, DeleteTests):
         return {"name": "iDM-190", "peak_power_kw": 182, "peak_torque_nm": 500}
 
     def make(self):
-        return DriveUnit.objects.create(name="eFAD", peak_power_kw=50)
+        return DriveUnit.objects.create(name="eFAD", peak_power_kw=50, project=default_project())
 
 
 class TestBodies(ListGetTests, CreateTests, UpdateTests, DeleteTests):
@@ -48,7 +49,9 @@ class TestBodies(ListGetTests, CreateTests, UpdateTests, DeleteTests):
         }
 
     def make(self):
-        return VehicleBody.objects.create(**{**self.create_data(), "name": "made"})
+        return VehicleBody.objects.create(
+            **{**self.create_data(), "name": "made"}, project=default_project()
+        )
 
 
 class TestBatteries(ListGetTests, CreateTests, UpdateTests, DeleteTests):
@@ -61,7 +64,7 @@ class TestBatteries(ListGetTests, CreateTests, UpdateTests, DeleteTests):
         return {"name": "pack", "capacity_kwh": 102, "nominal_voltage_v": 350}
 
     def make(self):
-        return Battery.objects.create(name="made", capacity_kwh=75)
+        return Battery.objects.create(name="made", capacity_kwh=75, project=default_project())
 
 
 class TestCycles(ListGetTests, CreateTests, UpdateTests, DeleteTests):
@@ -74,7 +77,9 @@ class TestCycles(ListGetTests, CreateTests, UpdateTests, DeleteTests):
         return {"name": "ramp", "time_s": [0, 1, 2], "speed_mps": [0, 1, 2]}
 
     def make(self):
-        return DriveCycle.objects.create(name="made", time_s=[0, 1], speed_mps=[0, 1])
+        return DriveCycle.objects.create(
+            name="made", time_s=[0, 1], speed_mps=[0, 1], project=default_project()
+        )
 
 
 class TestRiskMatrices(ListGetTests, CreateTests, UpdateTests, DeleteTests):

@@ -23,6 +23,7 @@ from django.db import close_old_connections
 from schemathesis.config import SchemathesisConfig
 
 from evstudy.wsgi import application
+from tests.members import join
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES_PER_OPERATION = 15
@@ -96,7 +97,7 @@ def token_header(existing_ids, db, monkeypatch):
     # transaction it must be kept (as Django's test client does).
     request_started.disconnect(close_old_connections)
     request_finished.disconnect(close_old_connections)
-    user = get_user_model().objects.create_user("fuzz", is_staff=True)
+    user = join(get_user_model().objects.create_user("fuzz", is_staff=True))
     _, key = Token.objects.issue(user)
     yield {"Authorization": f"Token {key}"}
     request_started.connect(close_old_connections)

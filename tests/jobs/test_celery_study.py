@@ -8,6 +8,7 @@ import pytest
 from django.contrib.auth import get_user_model
 
 from evstudy.api.models import Token
+from tests.members import join
 from tests.requirements_factories import ivm60_requirement_and_case
 from tradestudy import jobs
 from tradestudy.models import Run
@@ -35,7 +36,7 @@ def test_it_runs_a_study_on_the_workers_and_verifies_a_requirement(
     architecture, requirement, start_worker, live_server
 ):
     worker = start_worker("study", concurrency=2)
-    _, key = Token.objects.issue(get_user_model().objects.create_user("ci"))
+    _, key = Token.objects.issue(join(get_user_model().objects.create_user("ci")))
     body = {
         "architectures": [architecture.pk],
         "tests": ["ivm60", "udds"],

@@ -12,6 +12,7 @@ from django.contrib.auth import get_user_model
 from evstudy.api.models import Token
 from tests.jobs.celery_workers import wait_until
 from tests.jobs.conftest import vehicle_document
+from tests.members import join
 from tradestudy.models import Run, Sweep
 from tradestudy.services import architecture_from_spec
 
@@ -32,7 +33,7 @@ def call(live_server, key, method, path, body=None):
 def test_it_runs_a_200_point_sweep_on_two_workers(start_worker, live_server):
     workers = [start_worker(f"sweep{i}", concurrency=1) for i in (1, 2)]
     architecture = architecture_from_spec(vehicle_document("lyriq_stock_rwd"))
-    _, key = Token.objects.issue(get_user_model().objects.create_user("sweeper"))
+    _, key = Token.objects.issue(join(get_user_model().objects.create_user("sweeper")))
     body = {
         "architecture": architecture.pk,
         "name": "mass x gear ratio",

@@ -6,6 +6,7 @@ from django.urls import reverse
 
 from requirements_db.history import HistoryUserMiddleware, acting_as, history_of
 from requirements_db.models import ChangeRecord, Requirement
+from tests.members import join
 
 pytestmark = pytest.mark.django_db
 
@@ -20,7 +21,7 @@ def test_it_records_the_creation_with_every_given_field(requirement):
 
 
 def test_it_records_old_and_new_values_and_who(requirement, django_user_model):
-    engineer = django_user_model.objects.create_user("engineer")
+    engineer = join(django_user_model.objects.create_user("engineer"))
     with acting_as(engineer):
         requirement.threshold = 6.0
         requirement.title = "IVM-60"
@@ -75,7 +76,7 @@ def test_it_records_a_deletion(test_case):
 def test_it_attributes_changes_during_a_request_to_the_signed_in_user(
     requirement, rf, django_user_model
 ):
-    user = django_user_model.objects.create_user("reviewer")
+    user = join(django_user_model.objects.create_user("reviewer"))
 
     def view(request):
         requirement.text = "changed in a request"

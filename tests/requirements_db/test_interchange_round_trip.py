@@ -16,6 +16,7 @@ from django.core.management import CommandError, call_command
 from requirements_db import interchange
 from requirements_db.models import Requirement, TestCase, TestLeg
 from requirements_db.services import load_requirement_set
+from tests.members import join
 
 pytestmark = pytest.mark.django_db
 
@@ -28,7 +29,7 @@ MULTI_LINE = (
 def api(django_user_model):
     from tests.api.conftest import client_for
 
-    return client_for(django_user_model.objects.create_user("planner"))
+    return client_for(join(django_user_model.objects.create_user("planner")))
 
 
 FIXTURE = (

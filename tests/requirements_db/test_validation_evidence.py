@@ -10,6 +10,7 @@ from requirements_db.services import requirement_status, verify_with_run, verify
 from simcore.logdata import parse_log_csv
 from tests.jobs.conftest import vehicle_document
 from tests.logged_drives import log_csv, scaled_noise_free
+from tests.members import join
 from tradestudy import analysis, jobs
 from tradestudy.services import architecture_from_spec
 
@@ -124,7 +125,7 @@ def test_evidence_is_exactly_one_kind(architecture):
 def test_it_is_attached_over_the_api(architecture, django_user_model):
     from tests.api.conftest import client_for
 
-    api = client_for(django_user_model.objects.create_user("qa"))
+    api = client_for(join(django_user_model.objects.create_user("qa")))
     job = validated(architecture, log_csv(architecture.to_spec()))
     test_case, requirement = case("nccp_min")
     response = api.post(

@@ -26,8 +26,14 @@ from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
 from evstudy.api.idempotency import submit_once
-from evstudy.api.permissions import DeleteOwnOrStaff
 from evstudy.api.renderers import CSVRenderer
+from evstudy.api.serializers import (
+    ScopedModelSerializer,
+    ScopedPrimaryKeyRelatedField,
+    project_choice_field,
+    target_project_id,
+)
+from evstudy.projects import access
 from simcore.logdata import LogDataError, parse_log_csv
 from tradestudy import analysis, sweeps
 from tradestudy.choices import RunStatus, SimTest
@@ -69,7 +75,7 @@ def parse_log(text: str, name: str, field: str):
 # Logged drives
 
 
-class DriveLogSerializer(serializers.ModelSerializer):
+class DriveLogSerializer(ScopedModelSerializer):
     links = serializers.SerializerMethodField()
 
     class Meta:
@@ -77,6 +83,7 @@ class DriveLogSerializer(serializers.ModelSerializer):
         fields = [
             "id",
             "name",
+            "project",
             "description",
             "architecture",
             "file_name",
@@ -101,8 +108,9 @@ class DriveLogSerializer(serializers.ModelSerializer):
 
 class DriveLogCreateSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200)
+    project = project_choice_field()
     description = serializers.CharField(required=False, allow_blank=True, default="")
-    architecture = serializers.PrimaryKeyRelatedField(
+    architecture = ScopedPrimaryKeyRelatedField(
         queryset=ARCHITECTURES_WITH_PARTS, required=False, allow_null=True, default=None
     )
     csv = serializers.CharField(
@@ -115,8 +123,9 @@ class DriveLogCreateSerializer(serializers.Serializer):
 
 class DriveLogUploadSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200)
+    project = project_choice_field()
     description = serializers.CharField(required=False, allow_blank=True, default="")
-    architecture = serializers.PrimaryKeyRelatedField(
+    architecture = ScopedPrimaryKeyRelatedField(
         queryset=ARCHITECTURES_WITH_PARTS, required=False, allow_null=True, default=None
     )
     file = serializers.FileField(help_text="logged-drive CSV (see the JSON form's csv)")
@@ -132,6 +141,7 @@ class DriveLogViewSet(
 
     queryset = DriveLog.objects.defer("data")
     serializer_class = DriveLogSerializer
+    delete_own = True  # evidence: deleted by its uploader or an owner
     query_filters = {"architecture": Filter("architecture_id", int), "name": Filter("name")}
 
     def get_serializer_class(self):
@@ -140,10 +150,17 @@ class DriveLogViewSet(
         return DriveLogUploadSerializer if self.action == "upload" else DriveLogSerializer
 
     def _created(self, data: dict, text: str, file_name: str = "") -> Response:
+        architecture = data["architecture"]
+        related = [architecture] if architecture is not None else []
+        project = target_project_id(self.request, data["project"], related=related)
+        errors = access.check_same_project(project, {"architecture": architecture})
+        if errors:
+            raise ValidationError(errors)
         log = parse_log(text, data["name"], "file" if file_name else "csv")
         row = analysis.store_drive_log(
             log,
-            architecture=data["architecture"],
+            project=project,
+            architecture=architecture,
             description=data["description"],
             file_name=file_name,
             user=self.request.user,
@@ -157,7 +174,9 @@ class DriveLogViewSet(
     @extend_schema(request=DriveLogCreateSerializer, responses={201: DriveLogSerializer})
     def create(self, request):
         """Store a logged drive given as CSV text; a rejected file names the line."""
-        serializer = DriveLogCreateSerializer(data=request.data)
+        serializer = DriveLogCreateSerializer(
+            data=request.data, context=self.get_serializer_context()
+        )
         serializer.is_valid(raise_exception=True)
         return self._created(serializer.validated_data, serializer.validated_data["csv"])
 
@@ -168,7 +187,9 @@ class DriveLogViewSet(
     @action(detail=False, methods=["post"], parser_classes=[parsers.MultiPartParser])
     def upload(self, request):
         """Upload a logged-drive CSV file; a rejected file names the line."""
-        serializer = DriveLogUploadSerializer(data=request.data)
+        serializer = DriveLogUploadSerializer(
+            data=request.data, context=self.get_serializer_context()
+        )
         serializer.is_valid(raise_exception=True)
         upload = serializer.validated_data["file"]
         return self._created(
@@ -211,8 +232,8 @@ class DriveLogViewSet(
 
 
 class ValidationCreateSerializer(serializers.Serializer):
-    architecture = serializers.PrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
-    log = serializers.PrimaryKeyRelatedField(
+    architecture = ScopedPrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
+    log = ScopedPrimaryKeyRelatedField(
         queryset=DriveLog.objects.all(),
         required=False,
         allow_null=True,
@@ -240,7 +261,7 @@ class ValidationUploadSerializer(ValidationCreateSerializer):
     file = serializers.FileField(required=False, help_text="logged-drive CSV file")
 
 
-class ValidationSerializer(serializers.ModelSerializer):
+class ValidationSerializer(ScopedModelSerializer):
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
     log_name = serializers.CharField(source="log.name", read_only=True)
     nccp_min = serializers.SerializerMethodField()
@@ -325,7 +346,7 @@ class JobViewSet(
     viewsets.GenericViewSet,
 ):
     lookup_value_regex = UUID_PATTERN
-    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    delete_own = True  # jobs and evidence: deleted by their creator or an owner
     endpoint = ""
     detail_name = ""
 
@@ -367,13 +388,20 @@ class ValidationViewSet(JobViewSet):
         CSV as text or as a file); 202 with ``Location: /api/v1/validations/<uuid>/``."""
 
         def submit() -> ValidationRun:
-            serializer = ValidationUploadSerializer(data=request.data)
+            serializer = ValidationUploadSerializer(
+                data=request.data, context=self.get_serializer_context()
+            )
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
             given = [key for key in ("log", "csv", "file") if data.get(key) is not None]
             if len(given) != 1:
                 raise ValidationError({"log": ["give one of log (an id), csv or file"]})
+            access.require_object(request.user, data["architecture"], what="validating it")
             log = data["log"]
+            project = access.project_id_of(data["architecture"])
+            errors = access.check_same_project(project, {"log": log})
+            if errors:
+                raise ValidationError(errors)
             if log is None:
                 upload = data.get("file")
                 text = read_upload(upload) if upload is not None else data["csv"]
@@ -470,7 +498,7 @@ class BoundsField(serializers.JSONField):
 
 
 class CalibrationCreateSerializer(serializers.Serializer):
-    architecture = serializers.PrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
+    architecture = ScopedPrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
     parameters = serializers.ListField(
         child=serializers.CharField(max_length=200),
         allow_empty=False,
@@ -493,7 +521,7 @@ class CalibrationCreateSerializer(serializers.Serializer):
     )
 
 
-class CalibrationSerializer(serializers.ModelSerializer):
+class CalibrationSerializer(ScopedModelSerializer):
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
     fitted = serializers.SerializerMethodField()
     sigma = serializers.SerializerMethodField()
@@ -578,9 +606,12 @@ class CalibrationViewSet(JobViewSet):
         that is not whitelisted, a bad bound or target answers 400 naming the field."""
 
         def submit() -> CalibrationJob:
-            serializer = CalibrationCreateSerializer(data=request.data)
+            serializer = CalibrationCreateSerializer(
+                data=request.data, context=self.get_serializer_context()
+            )
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
+            access.require_object(request.user, data["architecture"], what="calibrating it")
             return analysis.submit_calibration(
                 data["architecture"],
                 data["parameters"],
@@ -665,7 +696,7 @@ class ObjectivesField(serializers.JSONField):
 class SweepCreateSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200, required=False)
     description = serializers.CharField(required=False, allow_blank=True, default="")
-    architecture = serializers.PrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
+    architecture = ScopedPrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
     parameters = SweepParametersField(
         help_text='one or two: {"path": "body.mass_kg", "start": 2300, "stop": 3300, "num": 11} '
         'or {"path": "drive_units[rear].gear_ratio", "values": [9, 10, 11]}'
@@ -683,7 +714,7 @@ class SweepCreateSerializer(serializers.Serializer):
         return value
 
 
-class SweepSerializer(serializers.ModelSerializer):
+class SweepSerializer(ScopedModelSerializer):
     id = serializers.UUIDField(source="uuid", read_only=True)
     strategy = spec_strategy_field()
     architecture_name = serializers.CharField(source="architecture.name", read_only=True)
@@ -777,7 +808,7 @@ class SweepViewSet(
     lookup_field = "uuid"
     lookup_url_kwarg = "pk"
     lookup_value_regex = UUID_PATTERN
-    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    delete_own = True  # jobs and evidence: deleted by their creator or an owner
     query_filters = {
         "status": STATUS_FILTER,
         "name": Filter("name"),
@@ -805,9 +836,12 @@ class SweepViewSet(
         ``Location: /api/v1/sweeps/<uuid>/``."""
 
         def submit() -> Sweep:
-            serializer = SweepCreateSerializer(data=request.data)
+            serializer = SweepCreateSerializer(
+                data=request.data, context=self.get_serializer_context()
+            )
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
+            access.require_object(request.user, data["architecture"], what="sweeping it")
             sweep = sweeps.define_sweep(
                 data["architecture"],
                 data["parameters"],

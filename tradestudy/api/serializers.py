@@ -6,7 +6,12 @@ from django.urls import reverse
 from drf_spectacular.utils import extend_schema_field
 from rest_framework import serializers
 
-from evstudy.api.serializers import ModelCleanSerializer
+from evstudy.api.serializers import (
+    ModelCleanSerializer,
+    ScopedModelSerializer,
+    ScopedPrimaryKeyRelatedField,
+    project_choice_field,
+)
 from simcore.spec import STRATEGIES
 from tradestudy.choices import RunStatus, SimTest
 from tradestudy.models import (
@@ -96,7 +101,7 @@ class BatterySerializer(ModelCleanSerializer):
         fields = "__all__"
 
 
-class DriveCycleSummarySerializer(serializers.ModelSerializer):
+class DriveCycleSummarySerializer(ScopedModelSerializer):
     samples = serializers.SerializerMethodField()
     duration_s = serializers.FloatField(read_only=True)
     distance_m = serializers.FloatField(read_only=True)
@@ -106,6 +111,7 @@ class DriveCycleSummarySerializer(serializers.ModelSerializer):
         fields = [
             "id",
             "name",
+            "project",
             "description",
             "source",
             "samples",
@@ -130,6 +136,7 @@ class DriveCycleSerializer(ModelCleanSerializer, DriveCycleSummarySerializer):
 
 class DriveCycleUploadSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=100)
+    project = project_choice_field()
     description = serializers.CharField(required=False, allow_blank=True, default="")
     file = serializers.FileField(help_text="CSV: time_s and speed_mps|speed_kph|speed_mph")
 
@@ -138,7 +145,7 @@ class DriveCycleUploadSerializer(serializers.Serializer):
 # Architectures
 
 
-class ArchitectureSerializer(serializers.ModelSerializer):
+class ArchitectureSerializer(ScopedModelSerializer):
     layout = serializers.CharField(read_only=True)
     strategy = serializers.CharField(read_only=True)
     regen = serializers.BooleanField(read_only=True)
@@ -149,6 +156,7 @@ class ArchitectureSerializer(serializers.ModelSerializer):
         fields = [
             "id",
             "name",
+            "project",
             "layout",
             "strategy",
             "regen",
@@ -189,6 +197,7 @@ class ArchitectureSerializer(serializers.ModelSerializer):
 
 
 class FastsimImportSerializer(serializers.Serializer):
+    project = project_choice_field()
     yaml = serializers.CharField(
         trim_whitespace=False, help_text="a FASTSim 3 vehicle file (YAML), e.g. FASTSim's Bolt EV"
     )
@@ -237,7 +246,7 @@ ARCHITECTURES_WITH_PARTS = Architecture.objects.select_related(
 
 
 class RunCreateSerializer(serializers.Serializer):
-    architecture = serializers.PrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
+    architecture = ScopedPrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
     test = serializers.ChoiceField(choices=SimTest.choices)
     strategy = StrategyField(required=False, allow_blank=True, default="")
     regen = serializers.BooleanField(required=False, allow_null=True, default=None)
@@ -250,7 +259,7 @@ class RunCreateSerializer(serializers.Serializer):
         return attrs
 
 
-class RunSerializer(serializers.ModelSerializer):
+class RunSerializer(ScopedModelSerializer):
     # Declared with allow_null (a run outside a study has none) and a strategy that may be blank.
     study = serializers.SlugRelatedField(slug_field="uuid", read_only=True, allow_null=True)
     strategy = spec_strategy_field()
@@ -323,8 +332,9 @@ class RunSeriesSerializer(serializers.Serializer):
 
 class StudyCreateSerializer(serializers.Serializer):
     name = serializers.CharField(max_length=200, required=False)
+    project = project_choice_field()
     description = serializers.CharField(required=False, allow_blank=True, default="")
-    architectures = serializers.PrimaryKeyRelatedField(
+    architectures = ScopedPrimaryKeyRelatedField(
         queryset=ARCHITECTURES_WITH_PARTS, many=True, allow_empty=False
     )
     tests = serializers.ListField(
@@ -364,7 +374,7 @@ class StudyCreateSerializer(serializers.Serializer):
         return attrs
 
 
-class StudySerializer(serializers.ModelSerializer):
+class StudySerializer(ScopedModelSerializer):
     id = serializers.UUIDField(source="uuid", read_only=True)
     regen = serializers.JSONField(source="regen_options", read_only=True)
     runs_by_status = serializers.SerializerMethodField()
@@ -376,6 +386,7 @@ class StudySerializer(serializers.ModelSerializer):
         fields = [
             "id",
             "name",
+            "project",
             "description",
             "architectures",
             "tests",

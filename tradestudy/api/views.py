@@ -17,8 +17,9 @@ from rest_framework.response import Response
 from evstudy.api.filters import Filter
 from evstudy.api.idempotency import HEADER as IDEMPOTENCY_HEADER
 from evstudy.api.idempotency import submit_once
-from evstudy.api.permissions import DeleteOwnOrStaff
 from evstudy.api.renderers import CSVRenderer
+from evstudy.api.serializers import target_project_id
+from evstudy.projects import access
 from simcore.errors import CycleError, SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.spec import STRATEGIES
@@ -58,6 +59,11 @@ SPEC_DOCUMENT = {
     "additionalProperties": True,
     "properties": {"schema": {"type": "string", "enum": ["vehicle-spec/1"]}},
 }
+PROJECT_PARAMETER = OpenApiParameter(
+    "project",
+    OpenApiTypes.INT,
+    description="the project it goes to (default: your only project with the editor role)",
+)
 CSV_RESPONSE = OpenApiResponse(OpenApiTypes.STR, description="text/csv with ?format=csv")
 
 
@@ -111,7 +117,9 @@ class DriveCycleViewSet(viewsets.ModelViewSet):
     @action(detail=False, methods=["post"], parser_classes=[parsers.MultiPartParser])
     def upload(self, request):
         """Upload a drive-cycle CSV; a rejected file names the line at fault."""
-        upload = s.DriveCycleUploadSerializer(data=request.data)
+        upload = s.DriveCycleUploadSerializer(
+            data=request.data, context=self.get_serializer_context()
+        )
         upload.is_valid(raise_exception=True)
         from simcore.cycles import parse_cycle_csv
 
@@ -125,15 +133,16 @@ class DriveCycleViewSet(viewsets.ModelViewSet):
         except CycleError as exc:
             raise ValidationError({"file": [str(exc)]}) from None
         grade = cycle.grade.tolist()
-        serializer = s.DriveCycleSerializer(
-            data={
-                "name": upload.validated_data["name"],
-                "description": upload.validated_data["description"],
-                "time_s": cycle.time_s.tolist(),
-                "speed_mps": cycle.speed_mps.tolist(),
-                "grade": grade if any(g != 0 for g in grade) else None,
-            }
-        )
+        data = {
+            "name": upload.validated_data["name"],
+            "description": upload.validated_data["description"],
+            "time_s": cycle.time_s.tolist(),
+            "speed_mps": cycle.speed_mps.tolist(),
+            "grade": grade if any(g != 0 for g in grade) else None,
+        }
+        if upload.validated_data["project"] is not None:
+            data["project"] = upload.validated_data["project"].pk
+        serializer = s.DriveCycleSerializer(data=data, context=self.get_serializer_context())
         serializer.is_valid(raise_exception=True)
         serializer.save(source=CycleSource.UPLOAD)
         location = s.api_path("drivecycle-detail", serializer.instance.pk)
@@ -160,7 +169,23 @@ class ArchitectureViewSet(
     serializer_class = s.ArchitectureSerializer
     query_filters = {"name": Filter("name")}
 
-    def _from_document(self, document, architecture=None) -> Architecture:
+    def _asked_project(self):
+        """The ``?project=`` of a new architecture (one of the user's projects) or None."""
+        raw = self.request.query_params.get("project")
+        if raw in (None, ""):
+            return None
+        try:
+            pk = Filter("pk", int).parse(raw)
+        except ValueError as exc:
+            raise ValidationError({"project": [str(exc)]}) from None
+        project = access.projects_for(self.request.user).filter(pk=pk).first()
+        if project is None:
+            raise ValidationError({"project": [f"no project {pk} among yours"]})
+        return project
+
+    def _from_document(self, document, architecture=None, project=None) -> Architecture:
+        if architecture is None:
+            project = target_project_id(self.request, project or self._asked_project())
         if not isinstance(document, dict):
             raise ValidationError({"non_field_errors": ["must be a vehicle-spec/1 JSON object"]})
         name = document.get("name")
@@ -170,12 +195,16 @@ class ArchitectureViewSet(
         if isinstance(name, str) and clash.exists():
             raise ValidationError({"name": ["an architecture with this name already exists"]})
         try:
-            return architecture_from_spec(copy.deepcopy(document), architecture=architecture)
+            return architecture_from_spec(
+                copy.deepcopy(document), architecture=architecture, project=project
+            )
         except SpecError as exc:
             raise ValidationError(spec_error_body(exc)) from None
 
     @extend_schema(
-        request={"application/json": SPEC_DOCUMENT}, responses={201: s.ArchitectureSerializer}
+        request={"application/json": SPEC_DOCUMENT},
+        parameters=[PROJECT_PARAMETER],
+        responses={201: s.ArchitectureSerializer},
     )
     def create(self, request):
         """Create an architecture from a vehicle-spec/1 document."""
@@ -203,7 +232,9 @@ class ArchitectureViewSet(
     def import_fastsim(self, request):
         """Create an architecture from a FASTSim 3 vehicle file (YAML text, or a multipart
         file); the mapping is docs/fastsim-import.md. 201 with the new architecture's URL."""
-        serializer = s.FastsimUploadSerializer(data=request.data)
+        serializer = s.FastsimUploadSerializer(
+            data=request.data, context=self.get_serializer_context()
+        )
         serializer.is_valid(raise_exception=True)
         data = serializer.validated_data
         upload = data.get("file")
@@ -224,7 +255,7 @@ class ArchitectureViewSet(
         if data.get("name"):
             document["name"] = data["name"]
         with transaction.atomic():
-            architecture = self._from_document(document)
+            architecture = self._from_document(document, project=data.get("project"))
         location = s.api_path("architecture-detail", architecture.pk)
         return Response(
             self.get_serializer(architecture).data,
@@ -265,7 +296,7 @@ class RunViewSet(
     queryset = Run.objects.select_related("architecture", "study")
     serializer_class = s.RunSerializer
     lookup_value_regex = UUID_PATTERN
-    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    delete_own = True  # jobs and evidence: deleted by their creator or an owner
     query_filters = {
         "status": STATUS_FILTER,
         "test": Filter("test", choices=tuple(SimTest.values)),
@@ -308,9 +339,12 @@ class RunViewSet(
         """Queue a run; 202 with ``Location: /api/v1/runs/<uuid>/``."""
 
         def submit() -> Run:
-            serializer = s.RunCreateSerializer(data=request.data)
+            serializer = s.RunCreateSerializer(
+                data=request.data, context=self.get_serializer_context()
+            )
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
+            access.require_object(request.user, data["architecture"], what="running it")
             return jobs.submit_run(
                 data["architecture"],
                 data["test"],
@@ -437,7 +471,7 @@ class StudyViewSet(
     lookup_field = "uuid"
     lookup_url_kwarg = "pk"
     lookup_value_regex = UUID_PATTERN
-    permission_classes = [*viewsets.GenericViewSet.permission_classes, DeleteOwnOrStaff]
+    delete_own = True  # jobs and evidence: deleted by their creator or an owner
     query_filters = {"status": STATUS_FILTER, "name": Filter("name")}
 
     def get_serializer_class(self):
@@ -463,10 +497,17 @@ class StudyViewSet(
         """Queue one run per combination; 202 with ``Location: /api/v1/studies/<uuid>/``."""
 
         def submit() -> Study:
-            serializer = s.StudyCreateSerializer(data=request.data)
+            serializer = s.StudyCreateSerializer(
+                data=request.data, context=self.get_serializer_context()
+            )
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
+            project = target_project_id(request, data["project"], related=data["architectures"])
+            errors = access.check_same_project(project, {"architectures": data["architectures"]})
+            if errors:
+                raise ValidationError(errors)
             study = Study(
+                project_id=project,
                 name=data.get("name") or f"API study {uuid.uuid4().hex[:8]}",
                 description=data["description"],
                 tests=list(dict.fromkeys(data["tests"])),
