@@ -1,11 +1,12 @@
-"""URL configuration: the pages (home, login, trade study, requirements), the admin and the
-REST API (/api/v1/)."""
+"""URL configuration: the pages (home, login, projects, trade study, requirements), the admin
+and the REST API (/api/v1/)."""
 
 from django.contrib import admin
 from django.urls import include, path
 
 urlpatterns = [
     path("", include("evstudy.web.urls")),
+    path("", include("evstudy.projects.urls", namespace="projects")),
     path("", include("tradestudy.urls", namespace="tradestudy")),
     path("", include("requirements_db.urls", namespace="requirements_db")),
     path("admin/", admin.site.urls),
