@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from django import forms
 
+from evstudy.projects import access
+from evstudy.projects.forms import ProjectChoiceMixin
 from requirements_db.choices import Category, VerificationMethod, VerificationStatus, VModelLevel
 from tradestudy.choices import RunStatus
 from tradestudy.models import Run
@@ -14,6 +16,7 @@ def _blank(choices) -> list[tuple[str, str]]:
 
 
 class RequirementFilterForm(forms.Form):
+    project = forms.ModelChoiceField(queryset=None, required=False, empty_label="any")
     q = forms.CharField(required=False, label="Text", help_text="identifier, title or text")
     category = forms.ChoiceField(required=False, choices=_blank(Category.choices))
     status = forms.ChoiceField(required=False, choices=_blank(VerificationStatus.choices))
@@ -24,10 +27,17 @@ class RequirementFilterForm(forms.Form):
         required=False, choices=_blank(VerificationMethod.choices), label="Verification method"
     )
 
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.fields["project"].queryset = access.projects_for(user).order_by("name")
+
 
 def runs_for(test_case, limit: int = 50):
-    """Succeeded runs that can verify ``test_case``: its test, or an all/range run holding it."""
-    runs = Run.objects.filter(status=RunStatus.SUCCEEDED).select_related("architecture")
+    """Succeeded runs that can verify ``test_case``: of its project, of its test or an
+    all/range run holding it."""
+    runs = Run.objects.filter(
+        status=RunStatus.SUCCEEDED, architecture__project_id=access.project_id_of(test_case)
+    ).select_related("architecture")
     if test_case.test:
         tests = {test_case.test, "all"}
         if test_case.test in ("udds", "hwfet"):
@@ -53,7 +63,11 @@ class AttachRunForm(forms.Form):
         self.prefix = f"case-{test_case.pk}"
 
 
-class RequirementImportForm(forms.Form):
+class RequirementImportForm(ProjectChoiceMixin, forms.Form):
+    """A requirement set (CSV or ReqIF) imported into one of the user's projects."""
+
+    project_help = "the project the requirements go to"
+
     file = forms.FileField(
         label="Requirement set (CSV or ReqIF)", help_text="as the export writes it"
     )
@@ -62,6 +76,15 @@ class RequirementImportForm(forms.Form):
         required=False,
         label="Format",
     )
+
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.setup_project(user)
+
+    def clean(self):
+        cleaned = super().clean()
+        self.clean_project_choice()
+        return cleaned
 
     def clean_file(self):
         from requirements_db import interchange

@@ -1,16 +1,21 @@
 """The requirements pages: the dashboard (status counts and a filterable list), the
 traceability matrix, each requirement's evidence chain, and the actions that add evidence
-(attach a run, run a scenario). Function views; every page needs a login."""
+(attach a run, run a scenario). Function views; every page needs a login, shows only the
+requirements and evidence of the user's projects (another project's requirement is a 404) and
+adds evidence only for an editor of the test case's project (a 403 otherwise)."""
 
 from __future__ import annotations
 
 from django.contrib import messages
 from django.contrib.auth.decorators import login_required
-from django.core.exceptions import ValidationError
+from django.core.exceptions import PermissionDenied, ValidationError
 from django.db.models import Q
 from django.shortcuts import get_object_or_404, redirect, render
+from django.urls import reverse
 from django.views.decorators.http import require_POST
 
+from evstudy.projects import access
+from evstudy.web.roles import editor_somewhere, may_create, may_edit
 from requirements_db import interchange
 from requirements_db.choices import VerificationStatus
 from requirements_db.forms import AttachRunForm, RequirementFilterForm, RequirementImportForm
@@ -26,15 +31,29 @@ from requirements_db.services import (
 from tradestudy.comparison import run_chart
 
 
+def _requirements(request, project=None):
+    """The requirements the user sees (of one of the user's projects if given)."""
+    requirements = access.visible(Requirement.objects.all(), request.user)
+    return requirements.filter(project=project) if project is not None else requirements
+
+
+def _test_cases(request, project=None, role=access.READ):
+    cases = access.visible(TestCase.objects.all(), request.user, role)
+    return cases.filter(leg__project=project) if project is not None else cases
+
+
 @login_required
 def dashboard(request, import_form=None):
-    form = RequirementFilterForm(request.GET or None)
-    statuses = all_requirement_statuses()
+    form = RequirementFilterForm(request.GET or None, user=request.user)
+    data = form.cleaned_data if form.is_valid() else {}
+    project = data.get("project")
+    statuses = all_requirement_statuses(requirements=_requirements(request, project))
     counts = {status: 0 for status in VerificationStatus.values}
     for entry in statuses.values():
         counts[entry.status] += 1
-    requirements = Requirement.objects.order_by("identifier").select_related("parent")
-    data = form.cleaned_data if form.is_valid() else {}
+    requirements = (
+        _requirements(request, project).order_by("identifier").select_related("parent", "project")
+    )
     for name in ("category", "vmodel_level", "verification_method"):
         if data.get(name):
             requirements = requirements.filter(**{name: data[name]})
@@ -43,7 +62,7 @@ def dashboard(request, import_form=None):
         requirements = requirements.filter(
             Q(identifier__icontains=q) | Q(title__icontains=q) | Q(text__icontains=q)
         )
-    rows = [(r, statuses[r.pk]) for r in requirements]
+    rows = [(r, statuses[r.pk]) for r in requirements if r.pk in statuses]
     if data.get("status"):
         rows = [(r, st) for r, st in rows if st.status == data["status"]]
     return render(
@@ -54,8 +73,15 @@ def dashboard(request, import_form=None):
             "counts": [(s, VerificationStatus(s).label, n) for s, n in counts.items()],
             "rows": rows,
             "total": len(statuses),
-            "scenario_cases": TestCase.objects.exclude(scenario="").count(),
-            "import_form": import_form or RequirementImportForm(),
+            "project": project,
+            "several_projects": form.fields["project"].queryset.count() > 1,
+            "scenario_cases": _test_cases(request, project, access.WRITE)
+            .exclude(scenario="")
+            .count(),
+            "may_run_scenarios": access.has_role(request.user, project.pk, access.WRITE)
+            if project is not None
+            else may_create(request.user),
+            "import_form": import_form or RequirementImportForm(user=request.user),
         },
         status=400 if import_form is not None else 200,
     )
@@ -63,14 +89,21 @@ def dashboard(request, import_form=None):
 
 @login_required
 @require_POST
+@editor_somewhere
 def import_requirements(request):
     """Create or update requirements, test legs and test cases from a CSV or ReqIF file, all
-    or nothing; a bad file's line or element is named next to the file field."""
-    form = RequirementImportForm(request.POST, request.FILES)
+    or nothing, in the chosen project; a bad file's line or element is named next to the file
+    field."""
+    form = RequirementImportForm(request.POST, request.FILES, user=request.user)
     if form.is_valid():
         file_format = form.cleaned_data["file_format"] or form.guessed
         try:
-            counts = interchange.import_text(form.text, file_format, user=request.user)
+            counts = interchange.import_text(
+                form.text,
+                file_format,
+                user=request.user,
+                project=form.cleaned_data["project"].pk,
+            )
         except interchange.RequirementSetError as exc:
             form.add_error("file", str(exc))
         else:
@@ -82,11 +115,13 @@ def import_requirements(request):
 
 @login_required
 def matrix(request):
-    statuses = all_requirement_statuses()
+    statuses = all_requirement_statuses(requirements=_requirements(request))
+    shown = set(_test_cases(request).values_list("pk", flat=True))
     cases = {}
     for entry in statuses.values():
         for case in entry.cases:
-            cases[case.test_case.pk] = case
+            if case.test_case.pk in shown:
+                cases[case.test_case.pk] = case
     columns = sorted(cases.values(), key=lambda c: c.test_case.identifier)
     rows = []
     for entry in sorted(statuses.values(), key=lambda e: e.requirement.identifier):
@@ -126,9 +161,19 @@ def _chain(status_, forms_by_case):
 
 def _detail(request, requirement, bound_form=None):
     status_ = requirement_status(requirement)
+    # a test case or child requirement of a project the user is not in stays out of sight
+    shown_cases = set(_test_cases(request).values_list("pk", flat=True))
+    status_.cases = [c for c in status_.cases if c.test_case.pk in shown_cases]
+    shown_children = set(
+        _requirements(request)
+        .filter(pk__in=[c.requirement.pk for c in status_.children])
+        .values_list("pk", flat=True)
+    )
+    status_.children = [c for c in status_.children if c.requirement.pk in shown_children]
+    editable = {c.test_case.pk for c in status_.cases if may_edit(request.user, c.test_case)}
     forms_by_case = {}
     for case in status_.cases:
-        if case.test_case.is_measurable:
+        if case.test_case.is_measurable and case.test_case.pk in editable:
             if bound_form is not None and bound_form.test_case.pk == case.test_case.pk:
                 forms_by_case[case.test_case.pk] = bound_form
             else:
@@ -143,14 +188,28 @@ def _detail(request, requirement, bound_form=None):
             "cases": cases,
             "charts": [c["chart"] for c in cases if c["chart"]],
             "children": status_.children,
+            "editable": editable,
         },
         status=400 if bound_form is not None else 200,
     )
 
 
+def _requirement(request, pk):
+    requirements = _requirements(request).select_related("parent", "project")
+    return get_object_or_404(requirements, pk=pk)
+
+
+def _test_case(request, pk, what):
+    """The test case ``pk`` if the user sees it (else 404) and is an editor of its project
+    (else 403)."""
+    test_case = get_object_or_404(_test_cases(request).select_related("leg"), pk=pk)
+    access.require_object(request.user, test_case, access.WRITE, what)
+    return test_case
+
+
 @login_required
 def requirement_detail(request, pk):
-    return _detail(request, get_object_or_404(Requirement.objects.select_related("parent"), pk=pk))
+    return _detail(request, _requirement(request, pk))
 
 
 def _back(request, fallback):
@@ -162,8 +221,8 @@ def _back(request, fallback):
 @require_POST
 def attach_run(request, pk, requirement_pk):
     """Attach a run to a test case; the verdict is computed from the test case's criterion."""
-    test_case = get_object_or_404(TestCase, pk=pk)
-    requirement = get_object_or_404(Requirement, pk=requirement_pk)
+    requirement = _requirement(request, requirement_pk)
+    test_case = _test_case(request, pk, "attaching evidence")
     form = AttachRunForm(test_case, request.POST)
     if form.is_valid():
         try:
@@ -192,7 +251,7 @@ def attach_run(request, pk, requirement_pk):
 @require_POST
 def run_scenario(request, pk):
     """Run the scenario a test case names and store the verdict."""
-    test_case = get_object_or_404(TestCase, pk=pk)
+    test_case = _test_case(request, pk, "running its scenario")
     try:
         verification = verify_with_scenario(test_case, user=request.user)
     except ValidationError as exc:
@@ -207,10 +266,23 @@ def run_scenario(request, pk):
 @login_required
 @require_POST
 def run_all_scenarios(request):
-    """Run every test case's scenario whose evidence is missing or out of date."""
-    made = verify_scenarios(user=request.user)
+    """Run every test case's scenario whose evidence is missing or out of date, in the projects
+    where the user is an editor (or in the one project the dashboard shows)."""
+    project = request.POST.get("project") or None
+    if project is not None:
+        if not project.isdigit() or int(project) >= 2**63:
+            raise PermissionDenied(f"no project {project!r} among yours")
+        access.require(request.user, int(project), access.WRITE, "running its scenarios")
+    elif not may_create(request.user):
+        raise PermissionDenied("running scenarios needs the editor role in a project")
+    cases = _test_cases(request, role=access.WRITE)
+    if project is not None:
+        cases = cases.filter(leg__project_id=int(project))
+    made = verify_scenarios(user=request.user, test_cases=cases)
     failed = sum(v.verdict == "failed" for v in made)
     messages.success(
         request, f"{len(made)} scenario{'s' if len(made) != 1 else ''} run, {failed} failed"
     )
+    if project is not None:
+        return redirect(f"{reverse('requirements_db:dashboard')}?project={project}")
     return redirect("requirements_db:dashboard")

@@ -10,6 +10,8 @@ from django import forms
 from django.core.exceptions import ValidationError
 
 import simcore
+from evstudy.projects import access
+from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from simcore.logdata import LogDataError, parse_log_csv
 from simcore.parameters import CALIBRATION_PARAMETERS, SWEEP_PARAMETERS, resolve
 from simcore.sweep import SENSES
@@ -65,10 +67,30 @@ def parse_log_upload(upload, name: str = ""):
 
 
 def _architectures():
-    return Architecture.objects.order_by("name").only("id", "name")
+    return Architecture.objects.order_by("name").select_related("project")
 
 
-class ValidationForm(forms.Form):
+class ArchitectureJobForm(forms.Form):
+    """A form that submits a job on an architecture: it offers the architectures of the
+    projects where the user is an editor; one of a project where the user is a viewer is
+    refused with a 403 (PermissionDenied out of is_valid())."""
+
+    action = "submitting it"
+
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.user = user
+        scope(self.fields["architecture"], user, label=with_project(str, user))
+
+    def clean_architecture(self):
+        architecture = self.cleaned_data["architecture"]
+        access.require_object(self.user, architecture, access.WRITE, self.action)
+        return architecture
+
+
+class ValidationForm(ArchitectureJobForm):
+    action = "validating it"
+
     architecture = forms.ModelChoiceField(queryset=_architectures())
     file = forms.FileField(
         label="Logged drive (CSV)",
@@ -95,16 +117,18 @@ class ValidationForm(forms.Form):
 
 
 class AttachValidationForm(forms.Form):
+    """A test case of the validation's project (evidence stays within its project)."""
+
     test_case = forms.ModelChoiceField(queryset=None, label="Test case")
     note = forms.CharField(required=False, max_length=500)
 
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args, project_id, **kwargs):
         from requirements_db.choices import VALIDATION_METRICS
         from requirements_db.models import TestCase
 
         super().__init__(*args, **kwargs)
         self.fields["test_case"].queryset = TestCase.objects.filter(
-            metric__in=VALIDATION_METRICS
+            metric__in=VALIDATION_METRICS, leg__project_id=project_id
         ).order_by("identifier")
         self.fields["test_case"].label_from_instance = lambda case: (
             f"{case.identifier}: {case.criterion_text}"
@@ -129,7 +153,9 @@ def _axis_fields(n: int, required: bool) -> dict:
     }
 
 
-class SweepForm(forms.Form):
+class SweepForm(ArchitectureJobForm):
+    action = "sweeping it"
+
     name = forms.CharField(max_length=200)
     architecture = forms.ModelChoiceField(queryset=_architectures())
     parameter_1, start_1, stop_1, num_1, values_1 = _axis_fields(1, True).values()
@@ -209,7 +235,9 @@ class SweepForm(forms.Form):
         return cleaned
 
 
-class CalibrationForm(forms.Form):
+class CalibrationForm(ArchitectureJobForm):
+    action = "calibrating it"
+
     architecture = forms.ModelChoiceField(queryset=_architectures())
     parameters = forms.MultipleChoiceField(
         choices=parameter_choices(CALIBRATION_PARAMETERS),
@@ -301,9 +329,20 @@ class MeasuredTargetForm(forms.Form):
 MeasuredTargetFormSet = forms.formset_factory(MeasuredTargetForm, extra=3, max_num=20)
 
 
-class FastsimImportForm(forms.Form):
+class FastsimImportForm(ProjectChoiceMixin, forms.Form):
     file = forms.FileField(label="FASTSim 3 vehicle (YAML)")
     name = forms.CharField(required=False, max_length=200, help_text="blank: the file's name")
+
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.setup_project(user)
+        # the new-architecture page holds this form and ArchitectureForm: ids of their own
+        self.auto_id = "id_fastsim_%s"
+
+    def clean(self):
+        cleaned = super().clean()
+        self.clean_project_choice()
+        return cleaned
 
     def clean_file(self):
         from simcore.fastsim_import import parse_fastsim_yaml

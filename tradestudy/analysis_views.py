@@ -1,6 +1,8 @@
 """The pages of model validation, parameter sweeps, calibration and the FASTSim import: a form
 that submits the job, and a page that follows its progress (polling the job's API resource)
-and then shows its results and charts. Function views; every page needs a login."""
+and then shows its results and charts. Function views; every page needs a login, shows only the
+jobs of the user's projects (another project's job is a 404) and submits a job only for an
+editor of the architecture's project (a 403 otherwise)."""
 
 from __future__ import annotations
 
@@ -15,6 +17,8 @@ from django.shortcuts import get_object_or_404, redirect, render
 from django.urls import reverse
 from django.views.decorators.http import require_POST
 
+from evstudy.projects import access
+from evstudy.web.roles import editor_somewhere, may_edit
 from requirements_db.history import acting_as
 from requirements_db.services import verify_with_validation
 from simcore.errors import SpecError
@@ -62,15 +66,17 @@ def _thin(values, step: int) -> list:
 
 @login_required
 def validation_list(request):
-    jobs_ = ValidationRun.objects.select_related("architecture", "log").defer(
+    jobs_ = ValidationRun.objects.select_related("architecture__project", "log").defer(
         "overlays", "spec", "log__data"
     )
+    jobs_ = access.visible(jobs_, request.user)
     return render(request, "tradestudy/validation_list.html", {"validations": jobs_[:200]})
 
 
 @login_required
+@editor_somewhere
 def validation_new(request):
-    form = ValidationForm(request.POST or None, request.FILES or None)
+    form = ValidationForm(request.POST or None, request.FILES or None, user=request.user)
     if request.method == "POST" and form.is_valid():
         data = form.cleaned_data
         upload = data["file"]
@@ -81,6 +87,7 @@ def validation_new(request):
                     architecture=data["architecture"],
                     file_name=upload.name or "",
                     user=request.user,
+                    project=data["architecture"].project,
                 )
                 job = analysis.submit_validation(
                     data["architecture"],
@@ -170,12 +177,17 @@ def validation_charts(job: ValidationRun) -> list[dict]:
 
 def _validation_page(request, job, attach_form=None):
     finished = job.status == RunStatus.SUCCEEDED
+    editable = may_edit(request.user, job)
     signals = job.figures.get("signals") or {}
     rows = [
         {"name": name, "title": SIGNAL_TITLES.get(name, name), **figures}
         for name, figures in signals.items()
     ]
-    evidence = list(job.verifications.select_related("test_case").order_by("-judged_at"))
+    evidence = list(
+        access.visible(job.verifications.select_related("test_case"), request.user).order_by(
+            "-judged_at"
+        )
+    )
     charts = validation_charts(job) if finished else []
     return render(
         request,
@@ -186,25 +198,37 @@ def _validation_page(request, job, attach_form=None):
             "figures": job.figures,
             "charts": charts,
             "api_url": reverse("api:validation-detail", args=[job.pk]),
-            "attach_form": (attach_form or AttachValidationForm()) if finished else None,
+            "attach_form": (attach_form or _attach_form(job)) if finished and editable else None,
             "evidence": evidence,
+            "finished": finished,
+            "may_edit": editable,
         },
         status=400 if attach_form is not None else 200,
     )
 
 
+def _attach_form(job, data=None):
+    return AttachValidationForm(data, project_id=access.project_id_of(job))
+
+
+def _validation(request, pk):
+    """The validation ``pk`` if the user sees it, else 404."""
+    jobs_ = ValidationRun.objects.select_related("architecture__project", "log")
+    return get_object_or_404(access.visible(jobs_, request.user), pk=pk)
+
+
 @login_required
 def validation_detail(request, pk):
-    job = get_object_or_404(ValidationRun.objects.select_related("architecture", "log"), pk=pk)
-    return _validation_page(request, job)
+    return _validation_page(request, _validation(request, pk))
 
 
 @login_required
 @require_POST
 def validation_attach(request, pk):
     """Attach a succeeded validation to a test case judging one of its figures."""
-    job = get_object_or_404(ValidationRun.objects.select_related("architecture", "log"), pk=pk)
-    form = AttachValidationForm(request.POST)
+    job = _validation(request, pk)
+    access.require_object(request.user, job, access.WRITE, "attaching evidence")
+    form = _attach_form(job, request.POST)
     if form.is_valid():
         test_case = form.cleaned_data["test_case"]
         try:
@@ -230,10 +254,11 @@ def validation_attach(request, pk):
 
 @login_required
 def sweep_list(request):
-    rows = Sweep.objects.select_related("architecture").only(
+    rows = Sweep.objects.select_related("architecture__project").only(
         "uuid",
         "name",
         "architecture__name",
+        "architecture__project__name",
         "parameters",
         "tests",
         "status",
@@ -242,13 +267,17 @@ def sweep_list(request):
         "submitted_at",
         "created_at",
     )
+    rows = access.visible(rows, request.user)
     return render(request, "tradestudy/sweep_list.html", {"sweeps": rows})
 
 
 @login_required
+@editor_somewhere
 def sweep_new(request):
     form = SweepForm(
-        request.POST or None, initial={"architecture": request.GET.get("architecture")}
+        request.POST or None,
+        initial={"architecture": request.GET.get("architecture")},
+        user=request.user,
     )
     if request.method == "POST" and form.is_valid():
         data = form.cleaned_data
@@ -395,7 +424,8 @@ def _display_rows(table: dict) -> list[dict]:
 
 @login_required
 def sweep_detail(request, uuid):
-    sweep = get_object_or_404(Sweep.objects.select_related("architecture"), uuid=uuid)
+    sweeps_ = Sweep.objects.select_related("architecture__project")
+    sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
     table = sweeps.sweep_table(sweep)
     finished = sweep.submitted_at is not None and sweep.status in (
         RunStatus.SUCCEEDED,
@@ -411,6 +441,7 @@ def sweep_detail(request, uuid):
             "front": table["front"],
             "charts": sweep_charts(sweep, table) if finished else [],
             "submitted": sweep.submitted_at is not None,
+            "may_edit": may_edit(request.user, sweep),
             "api_url": reverse("api:sweep-detail", args=[sweep.uuid]),
         },
     )
@@ -421,7 +452,9 @@ def sweep_detail(request, uuid):
 def sweep_submit(request, uuid):
     """Queue the runs of a sweep defined but never submitted (a shipped example)."""
     with transaction.atomic():
-        sweep = get_object_or_404(Sweep.objects.select_for_update(), uuid=uuid)
+        sweeps_ = Sweep.objects.select_for_update(of=("self",)).select_related("architecture")
+        sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
+        access.require_object(request.user, sweep, access.WRITE, "running the sweep")
         if sweep.submitted_at is not None or sweep.runs.exists():
             messages.info(request, "this sweep was submitted already")
         else:
@@ -437,16 +470,18 @@ TARGET_INDEX = re.compile(r"^targets\[(\d+)\]")
 
 @login_required
 def calibration_list(request):
-    rows = CalibrationJob.objects.select_related("architecture", "calibrated_architecture").defer(
-        "spec", "results", "targets"
-    )
+    rows = CalibrationJob.objects.select_related(
+        "architecture__project", "calibrated_architecture"
+    ).defer("spec", "results", "targets")
+    rows = access.visible(rows, request.user)
     return render(request, "tradestudy/calibration_list.html", {"calibrations": rows[:200]})
 
 
 @login_required
+@editor_somewhere
 def calibration_new(request):
     post = request.method == "POST"
-    form = CalibrationForm(request.POST or None, request.FILES or None)
+    form = CalibrationForm(request.POST or None, request.FILES or None, user=request.user)
     formset = MeasuredTargetFormSet(request.POST or None, prefix="measured")
     if post and form.is_valid() & formset.is_valid():
         data = form.cleaned_data
@@ -461,6 +496,7 @@ def calibration_new(request):
                         architecture=data["architecture"],
                         file_name=data["log"].name or "",
                         user=request.user,
+                        project=data["architecture"].project,
                     )
                     targets.insert(0, {"log": log.pk})
                     positions.insert(0, None)
@@ -503,9 +539,10 @@ def calibration_new(request):
 
 @login_required
 def calibration_detail(request, pk):
-    job = get_object_or_404(
-        CalibrationJob.objects.select_related("architecture", "calibrated_architecture"), pk=pk
+    jobs_ = CalibrationJob.objects.select_related(
+        "architecture__project", "calibrated_architecture"
     )
+    job = get_object_or_404(access.visible(jobs_, request.user), pk=pk)
     results = job.results or {}
     parameters = results.get("parameters") or []
     fitted = [
@@ -549,10 +586,12 @@ def calibration_detail(request, pk):
 
 @login_required
 @require_POST
+@editor_somewhere
 def architecture_import_fastsim(request):
-    """Create an architecture from an uploaded FASTSim 3 vehicle file."""
+    """Create an architecture, in the chosen project, from an uploaded FASTSim 3 vehicle
+    file."""
 
-    form = FastsimImportForm(request.POST, request.FILES)
+    form = FastsimImportForm(request.POST, request.FILES, user=request.user)
     if form.is_valid():
         document = form.document
         if form.cleaned_data["name"]:
@@ -562,7 +601,9 @@ def architecture_import_fastsim(request):
         else:
             try:
                 with transaction.atomic():
-                    architecture = architecture_from_spec(document)
+                    architecture = architecture_from_spec(
+                        document, project=form.cleaned_data["project"]
+                    )
             except SpecError as exc:
                 form.add_error("file", f"{exc.field}: {exc.message}" if exc.field else exc.message)
             else:
@@ -573,6 +614,6 @@ def architecture_import_fastsim(request):
     return render(
         request,
         "tradestudy/architecture_form.html",
-        {"form": ArchitectureForm(), "fastsim_form": form},
+        {"form": ArchitectureForm(user=request.user), "fastsim_form": form},
         status=400,
     )

@@ -6,6 +6,7 @@ from django import forms
 from django.core.exceptions import ValidationError
 from django.forms.models import construct_instance
 
+from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from simcore.spec import SCHEMA, STRATEGIES
 from tradestudy.choices import SimTest
 from tradestudy.comparison import TRACE_CYCLES
@@ -28,6 +29,12 @@ class CompareForm(forms.Form):
         help_text="drive cycle of the speed, torque and SoC traces",
     )
 
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        field = self.fields["architectures"]
+        field.queryset = field.queryset.select_related("project")
+        scope(field, user, act=False, label=with_project(str, user))
+
     def clean_architectures(self):
         chosen = self.cleaned_data["architectures"]
         if not 2 <= len(chosen) <= 5:
@@ -38,9 +45,12 @@ class CompareForm(forms.Form):
         return self.cleaned_data.get("cycle") or "udds"
 
 
-class ArchitectureForm(forms.ModelForm):
-    """A new architecture from library rows; the model's validation (simcore's parse_spec
-    included) reports on the field at fault."""
+LIBRARY_FIELDS = ("body", "battery", "front_drive_unit", "rear_drive_unit")
+
+
+class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
+    """A new architecture from library rows (the shared library's and its project's); the
+    model's validation (simcore's parse_spec included) reports on the field at fault."""
 
     strategy = forms.ChoiceField(
         choices=STRATEGY_FORM_CHOICES,
@@ -60,14 +70,23 @@ class ArchitectureForm(forms.ModelForm):
         model = Architecture
         fields = ["name", "body", "battery", "front_drive_unit", "rear_drive_unit"]
 
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args, user, **kwargs):
         super().__init__(*args, **kwargs)
         self.fields["battery"].required = True
         self.fields["front_drive_unit"].help_text = "optional; at least one drive unit"
         self.fields["rear_drive_unit"].help_text = "optional; at least one drive unit"
+        for name in LIBRARY_FIELDS:
+            field = self.fields[name]
+            field.queryset = field.queryset.select_related("project")
+            scope(field, user, act=False, label=with_project(str, user))
+        self.setup_project(user)
 
     def clean(self):
         cleaned = super().clean()
+        project = self.clean_project_choice()
+        if project is not None:
+            self.instance.project = project
+            self.same_project_errors(project, {f: cleaned.get(f) for f in LIBRARY_FIELDS})
         if not cleaned.get("front_drive_unit") and not cleaned.get("rear_drive_unit"):
             message = "choose a front or a rear drive unit (or both)"
             self.add_error("front_drive_unit", message)
@@ -89,9 +108,14 @@ class ArchitectureForm(forms.ModelForm):
         self.validate_unique()
 
 
-class StudyForm(forms.ModelForm):
+class StudyForm(ProjectChoiceMixin, forms.ModelForm):
+    """A new study of architectures of one project; left blank, the project is theirs."""
+
+    project_help = "blank: the project of the architectures"
+
     architectures = forms.ModelMultipleChoiceField(
-        queryset=Architecture.objects.order_by("name"), widget=forms.CheckboxSelectMultiple
+        queryset=Architecture.objects.order_by("name").select_related("project"),
+        widget=forms.CheckboxSelectMultiple,
     )
     tests = forms.MultipleChoiceField(choices=SimTest.choices, widget=forms.CheckboxSelectMultiple)
     strategies = forms.MultipleChoiceField(
@@ -112,8 +136,18 @@ class StudyForm(forms.ModelForm):
         fields = ["name", "description", "architectures"]
         widgets = {"description": forms.Textarea(attrs={"rows": 2})}
 
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        scope(self.fields["architectures"], user, label=with_project(str, user))
+        self.setup_project(user)
+
     def clean(self):
         cleaned = super().clean()
+        architectures = list(cleaned.get("architectures") or [])
+        project = self.clean_project_choice(related=architectures)
+        if project is not None:
+            self.instance.project = project
+            self.same_project_errors(project, {"architectures": architectures})
         self.instance.tests = list(cleaned.get("tests") or [])
         self.instance.strategies = list(cleaned.get("strategies") or [])
         order = [value for value, _ in REGEN_CHOICES]
@@ -125,3 +159,7 @@ class StudyForm(forms.ModelForm):
 
 class RunMissingForm(forms.Form):
     architectures = forms.ModelMultipleChoiceField(queryset=Architecture.objects.all())
+
+    def __init__(self, *args, user, **kwargs):
+        super().__init__(*args, **kwargs)
+        scope(self.fields["architectures"], user, act=False)

@@ -1,5 +1,7 @@
 """The trade-study pages: architecture comparison and builder, studies with live progress, a
-run, and the risk and trade-off matrices. Function views; every page needs a login."""
+run, and the risk and trade-off matrices. Function views; every page needs a login, shows only
+the objects of the user's projects (another project's page is a 404) and takes an action only
+from an editor of the project concerned (a 403 otherwise)."""
 
 from __future__ import annotations
 
@@ -11,6 +13,8 @@ from django.urls import reverse
 from django.utils import timezone
 from django.views.decorators.http import require_POST
 
+from evstudy.projects import access
+from evstudy.web.roles import editor_somewhere, may_edit
 from tradestudy import jobs
 from tradestudy.analysis_forms import FastsimImportForm
 from tradestudy.choices import RunStatus
@@ -27,34 +31,44 @@ from tradestudy.services import risk_summary, trade_off_summary
 
 @login_required
 def compare(request):
-    form = CompareForm(request.GET or None)
+    form = CompareForm(request.GET or None, user=request.user)
     context = {"form": form}
     if form.is_valid():
         architectures = list(
             form.cleaned_data["architectures"].select_related(
-                "body", "battery", "front_drive_unit", "rear_drive_unit"
+                "body", "battery", "front_drive_unit", "rear_drive_unit", "project"
             )
         )
         context.update(comparison(architectures, form.cleaned_data["cycle"]))
         context["cycle"] = form.cleaned_data["cycle"]
+        projects = {a.project_id for a in architectures}
+        context["may_run_missing"] = len(projects) == 1 and may_edit(request.user, architectures[0])
+        context["several_projects"] = len(projects) > 1
     return render(request, "tradestudy/compare.html", context)
 
 
 @login_required
 @require_POST
 def run_missing(request):
-    """Submit, as one study, the runs the comparison of these architectures lacks."""
-    form = RunMissingForm(request.POST)
+    """Submit, as one study, the runs the comparison of these architectures lacks (they must
+    be of one project, where the user is an editor)."""
+    form = RunMissingForm(request.POST, user=request.user)
     if not form.is_valid():
         messages.error(request, "choose the architectures to run")
         return redirect("tradestudy:compare")
     architectures = list(form.cleaned_data["architectures"].order_by("name"))
+    try:
+        project_id = access.target_project(request.user, related=architectures)
+    except access.ProjectChoiceError as exc:
+        messages.error(request, f"the missing runs form one study, in one project: {exc}")
+        return redirect(_compare_url(architectures))
     missing = missing_combinations(runs_by_architecture(architectures))
     if not missing:
         messages.info(request, "every figure of the comparison is there already")
         return redirect(_compare_url(architectures))
     with transaction.atomic():
         study = Study(
+            project_id=project_id,
             name=f"Comparison figures {timezone.now():%Y-%m-%d %H:%M:%S.%f}",
             description="Runs the comparison page was missing.",
             tests=sorted({test for _, test, _, _ in missing}),
@@ -75,8 +89,9 @@ def _compare_url(architectures) -> str:
 
 
 @login_required
+@editor_somewhere
 def architecture_new(request):
-    form = ArchitectureForm(request.POST or None)
+    form = ArchitectureForm(request.POST or None, user=request.user)
     if request.method == "POST" and form.is_valid():
         with transaction.atomic():
             architecture = form.save()
@@ -87,6 +102,7 @@ def architecture_new(request):
                     f"{reverse('tradestudy:study-new')}?architectures={architecture.pk}"
                 )
             study = Study(
+                project=architecture.project,
                 name=f"{architecture.name}: {', '.join(tests)}"[:150]
                 + f" {timezone.now():%Y%m%d-%H%M%S}",
                 description=f"Submitted with the new architecture {architecture.name}.",
@@ -102,20 +118,26 @@ def architecture_new(request):
     return render(
         request,
         "tradestudy/architecture_form.html",
-        {"form": form, "fastsim_form": FastsimImportForm()},
+        {"form": form, "fastsim_form": FastsimImportForm(user=request.user)},
     )
 
 
 @login_required
 def study_list(request):
-    studies = Study.objects.order_by("-created_at").prefetch_related("architectures")
+    studies = (
+        access.visible(Study.objects.all(), request.user)
+        .order_by("-created_at")
+        .select_related("project")
+        .prefetch_related("architectures")
+    )
     return render(request, "tradestudy/study_list.html", {"studies": studies})
 
 
 @login_required
+@editor_somewhere
 def study_new(request):
     if request.method == "POST":
-        form = StudyForm(request.POST)
+        form = StudyForm(request.POST, user=request.user)
         if form.is_valid():
             with transaction.atomic():
                 study = form.save(commit=False)
@@ -125,13 +147,17 @@ def study_new(request):
                 jobs.submit_study(study, user=request.user)
             return redirect("tradestudy:study-detail", study.uuid)
     else:
-        form = StudyForm(initial={"architectures": request.GET.getlist("architectures")})
+        form = StudyForm(
+            initial={"architectures": request.GET.getlist("architectures")}, user=request.user
+        )
     return render(request, "tradestudy/study_form.html", {"form": form})
 
 
 @login_required
 def study_detail(request, uuid):
-    study = get_object_or_404(Study, uuid=uuid)
+    study = get_object_or_404(
+        access.visible(Study.objects.select_related("project"), request.user), uuid=uuid
+    )
     runs = list(
         study.runs.select_related("architecture")
         .defer("spec", "results")
@@ -156,7 +182,10 @@ def study_detail(request, uuid):
 
 @login_required
 def run_detail(request, pk):
-    run = get_object_or_404(Run.objects.select_related("architecture", "study"), pk=pk)
+    run = get_object_or_404(
+        access.visible(Run.objects.select_related("architecture__project", "study"), request.user),
+        pk=pk,
+    )
     parts = list(run.series.values_list("part", flat=True))
     charts = []
     part = request.GET.get("part") if request.GET.get("part") in parts else None
@@ -177,15 +206,21 @@ def risk_list(request):
         request,
         "tradestudy/risk_list.html",
         {
-            "risk_matrices": RiskMatrix.objects.all(),
-            "trade_off_matrices": TradeOffMatrix.objects.all(),
+            "risk_matrices": access.visible(
+                RiskMatrix.objects.select_related("project"), request.user
+            ),
+            "trade_off_matrices": access.visible(
+                TradeOffMatrix.objects.select_related("project"), request.user
+            ),
         },
     )
 
 
 @login_required
 def risk_detail(request, pk):
-    matrix = get_object_or_404(RiskMatrix, pk=pk)
+    matrix = get_object_or_404(
+        access.visible(RiskMatrix.objects.select_related("project"), request.user), pk=pk
+    )
     summary = risk_summary(matrix)
     ratings = {
         (r.risk_case_id, r.architecture_id): r
@@ -210,7 +245,9 @@ def risk_detail(request, pk):
 
 @login_required
 def trade_off_detail(request, pk):
-    matrix = get_object_or_404(TradeOffMatrix, pk=pk)
+    matrix = get_object_or_404(
+        access.visible(TradeOffMatrix.objects.select_related("project"), request.user), pk=pk
+    )
     summary = trade_off_summary(matrix)
     result = summary.result
     rows = []

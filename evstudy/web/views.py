@@ -1,22 +1,26 @@
-"""The home page: the way into every other page."""
+"""The home page: the way into every other page, with what the user's projects hold."""
 
 from django.contrib.auth.decorators import login_required
 from django.shortcuts import render
 
+from evstudy.projects import access
+from evstudy.projects.views import projects_with_roles
 from requirements_db.models import Requirement
 from tradestudy.models import Architecture, RiskMatrix, Study, TradeOffMatrix
 
 
 @login_required
 def home(request):
+    user = request.user
     return render(
         request,
         "web/home.html",
         {
-            "architectures": Architecture.objects.count(),
-            "studies": Study.objects.order_by("-created_at")[:5],
-            "requirements": Requirement.objects.count(),
-            "risk_matrices": RiskMatrix.objects.all(),
-            "trade_off_matrices": TradeOffMatrix.objects.all(),
+            "architectures": access.visible(Architecture.objects.all(), user).count(),
+            "studies": access.visible(Study.objects.all(), user).order_by("-created_at")[:5],
+            "requirements": access.visible(Requirement.objects.all(), user).count(),
+            "risk_matrices": access.visible(RiskMatrix.objects.all(), user),
+            "trade_off_matrices": access.visible(TradeOffMatrix.objects.all(), user),
+            "projects": projects_with_roles(user),
         },
     )

@@ -78,9 +78,13 @@ def reference_data(transactional_db):
 
 @pytest.fixture
 def engineer(transactional_db):
+    """An owner of the default project, where the reference data lands."""
     from django.contrib.auth import get_user_model
 
-    return get_user_model().objects.create_user("engineer", password=PASSWORD)
+    from evstudy.projects.models import Role
+    from tests.members import join
+
+    return join(get_user_model().objects.create_user("engineer", password=PASSWORD), Role.OWNER)
 
 
 @pytest.fixture

@@ -11,6 +11,7 @@ from django.contrib.auth import get_user_model
 from django.core.files.uploadedfile import SimpleUploadedFile
 
 from tests.logged_drives import log_csv
+from tests.members import join
 from tradestudy import jobs
 from tradestudy.models import Architecture, CalibrationJob, DriveLog, Sweep, ValidationRun
 from tradestudy.reference_data import load_reference_data
@@ -31,7 +32,7 @@ PAGES = [
 @pytest.fixture
 def member(client):
     load_reference_data(FIXTURES)
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     return client
 
 

@@ -6,6 +6,7 @@ import re
 import pytest
 from django.contrib.auth import get_user_model
 
+from tests.members import join
 from tradestudy.models import Architecture, Run, Study
 from tradestudy.reference_data import load_reference_data
 
@@ -70,7 +71,7 @@ def test_it_refuses_the_actions_to_an_anonymous_visitor(client, loaded):
 
 
 def test_it_serves_every_page_to_a_member(client, loaded):
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     for url in page_urls(loaded):
         response = client.get(url)
         assert response.status_code == 200, url
@@ -83,7 +84,7 @@ def test_it_serves_every_page_to_a_member(client, loaded):
 def test_it_serves_plotly_from_the_app_with_long_cache_headers(client, loaded):
     from evstudy.web.finders import plotly_static_path
 
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     arch, _, run = loaded
     html = client.get(f"/runs/{run.pk}/").content.decode()
     assert f'src="/static/{plotly_static_path()}"' in html
@@ -95,7 +96,7 @@ def test_it_serves_plotly_from_the_app_with_long_cache_headers(client, loaded):
 
 
 def test_it_names_the_field_of_a_bad_architecture(client, loaded):
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     arch, _, _ = loaded
     before = Architecture.objects.count()
     response = client.post(
@@ -111,7 +112,7 @@ def test_it_names_the_field_of_a_bad_architecture(client, loaded):
 def test_it_names_the_field_of_a_bad_attached_run(client, loaded):
     from requirements_db.models import Requirement, TestCase
 
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     requirement = Requirement.objects.get(identifier="PSC-PERF-001")
     case = TestCase.objects.get(identifier="TC-PERF-001")
     udds_run = loaded[2]  # a UDDS run has no ivm60_s: not offered, refused on "run"

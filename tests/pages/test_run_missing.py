@@ -4,6 +4,7 @@ comparison lacks, and a second press after they ran submits nothing."""
 import pytest
 from django.contrib.auth import get_user_model
 
+from tests.members import join
 from tradestudy.comparison import ALL_TESTS, STRATEGY_CYCLES, TABLE_STRATEGIES
 from tradestudy.models import Architecture, Study
 from tradestudy.services import architecture_from_spec
@@ -21,7 +22,7 @@ def two(db):
 
 
 def test_it_submits_the_missing_runs_as_one_study(client, two, no_dispatch):
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     response = client.post(
         "/architectures/compare/run-missing/", {"architectures": [a.pk for a in two]}
     )
@@ -37,7 +38,7 @@ def test_it_submits_nothing_when_nothing_is_missing(client, two, monkeypatch):
     from tradestudy import views
 
     monkeypatch.setattr(views, "missing_combinations", lambda table: [])
-    client.force_login(get_user_model().objects.create_user("member"))
+    client.force_login(join(get_user_model().objects.create_user("member")))
     response = client.post(
         "/architectures/compare/run-missing/", {"architectures": [a.pk for a in two]}
     )
