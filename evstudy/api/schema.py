@@ -30,7 +30,7 @@ ERROR_BODIES = {"text/csv": {"type": "string"}}
 ERROR_DESCRIPTIONS = {
     "400": "a parameter or a field of the body is refused; the body names it",
     "401": "no valid `Authorization: Token <key>` header",
-    "403": "only the job's creator or staff may delete it",
+    "403": "your role in the object's project does not allow it (the body names the role)",
     "404": "no such object or page, or an unknown ?format=",
     "409": "other rows depend on it; the body names them",
     "415": "the body's Content-Type is not one the operation reads",
@@ -49,8 +49,10 @@ def _error_codes(path: str, method: str, operation: dict) -> list[str]:
     codes.append("404")
     if "requestBody" in operation:
         codes.append("415")
+    if method != "get":
+        codes.append("403")  # the project roles: writes need the editor role or better
     if method == "delete":
-        codes += ["403", "409"]
+        codes.append("409")
     if any(p["in"] == "header" and p["name"] == "Idempotency-Key" for p in parameters):
         codes.append("422")
     return codes

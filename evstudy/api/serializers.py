@@ -142,6 +142,23 @@ def project_choice_field(**kwargs) -> ScopedPrimaryKeyRelatedField:
     )
 
 
+def asked_project(request) -> Project | None:
+    """The project named by ``?project=<id>`` (one of the user's projects), or None."""
+    from .filters import Filter
+
+    raw = request.query_params.get("project")
+    if raw in (None, ""):
+        return None
+    try:
+        pk = Filter("pk", int).parse(raw)
+    except ValueError as exc:
+        raise serializers.ValidationError({"project": [str(exc)]}) from None
+    project = access.projects_for(request.user).filter(pk=pk).first()
+    if project is None:
+        raise serializers.ValidationError({"project": [f"no project {pk} among yours"]})
+    return project
+
+
 def target_project_id(request, project: Project | None = None, *, related=()) -> int:
     """access.target_project for an API request (403 for a role too low, 400 naming
     ``project`` when it cannot be chosen)."""

@@ -17,7 +17,7 @@ from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
 from evstudy.api.renderers import CSVRenderer
-from evstudy.api.serializers import target_project_id
+from evstudy.api.serializers import asked_project, target_project_id
 from evstudy.projects import access
 from requirements_db import interchange
 from requirements_db.choices import (
@@ -125,6 +125,16 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
         context["statuses"] = getattr(self, "_statuses", None)
         return context
 
+    def _project_read(self) -> int:
+        """The ``?project=`` to read (one of the user's projects), or the only one they see."""
+        asked = asked_project(self.request)
+        if asked is not None:
+            return asked.pk
+        ids = list(access.projects_for(self.request.user).values_list("pk", flat=True)[:2])
+        if len(ids) != 1:
+            raise ValidationError({"project": ["required: name one of your projects"]})
+        return ids[0]
+
     @extend_schema(
         responses={
             200: OpenApiResponse(
@@ -133,23 +143,6 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
             )
         }
     )
-    def _project_read(self) -> int:
-        """The ``?project=`` to read (one of the user's projects), or the only one they see."""
-        raw = self.request.query_params.get("project")
-        mine = access.projects_for(self.request.user)
-        if raw in (None, ""):
-            ids = list(mine.values_list("pk", flat=True)[:2])
-            if len(ids) != 1:
-                raise ValidationError({"project": ["required: name one of your projects"]})
-            return ids[0]
-        try:
-            pk = Filter("pk", int).parse(raw)
-        except ValueError as exc:
-            raise ValidationError({"project": [str(exc)]}) from None
-        if not mine.filter(pk=pk).exists():
-            raise ValidationError({"project": [f"no project {pk} among yours"]})
-        return pk
-
     @action(detail=False, url_path="status-counts", pagination_class=None)
     def status_counts(self, request):
         """How many requirements are verified, failed, not verified and stale."""

@@ -18,7 +18,7 @@ from evstudy.api.filters import Filter
 from evstudy.api.idempotency import HEADER as IDEMPOTENCY_HEADER
 from evstudy.api.idempotency import submit_once
 from evstudy.api.renderers import CSVRenderer
-from evstudy.api.serializers import target_project_id
+from evstudy.api.serializers import asked_project, target_project_id
 from evstudy.projects import access
 from simcore.errors import CycleError, SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
@@ -169,23 +169,9 @@ class ArchitectureViewSet(
     serializer_class = s.ArchitectureSerializer
     query_filters = {"name": Filter("name")}
 
-    def _asked_project(self):
-        """The ``?project=`` of a new architecture (one of the user's projects) or None."""
-        raw = self.request.query_params.get("project")
-        if raw in (None, ""):
-            return None
-        try:
-            pk = Filter("pk", int).parse(raw)
-        except ValueError as exc:
-            raise ValidationError({"project": [str(exc)]}) from None
-        project = access.projects_for(self.request.user).filter(pk=pk).first()
-        if project is None:
-            raise ValidationError({"project": [f"no project {pk} among yours"]})
-        return project
-
     def _from_document(self, document, architecture=None, project=None) -> Architecture:
         if architecture is None:
-            project = target_project_id(self.request, project or self._asked_project())
+            project = target_project_id(self.request, project or asked_project(self.request))
         if not isinstance(document, dict):
             raise ValidationError({"non_field_errors": ["must be a vehicle-spec/1 JSON object"]})
         name = document.get("name")
