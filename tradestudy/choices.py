@@ -35,6 +35,11 @@ class SimTest(models.TextChoices):
     ALL = "all", "All tests"
 
 
+# A run may also simulate a drive cycle of the library (built-in or uploaded): simcore's test
+# "cycle", given the trace. Studies and sweeps take the shipped tests only.
+CYCLE_TEST = "cycle"
+RUN_TEST_CHOICES = [*SimTest.choices, (CYCLE_TEST, "A library drive cycle")]
+
 # The strategy names are simcore's; labels are the names themselves.
 STRATEGY_CHOICES = [(name, name) for name in STRATEGIES]
 

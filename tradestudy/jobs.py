@@ -52,11 +52,13 @@ from django.utils import timezone
 
 import simcore
 from simcore import procedures
+from simcore.cycles import Cycle
 from simcore.spec import parse_spec
 from tradestudy.choices import RunStatus
 from tradestudy.models import (
     Architecture,
     CalibrationJob,
+    DriveCycle,
     Run,
     RunSeries,
     Study,
@@ -91,12 +93,16 @@ def queue_run(
     regen: bool | None = None,
     study: Study | None = None,
     user: Any = None,
+    cycle: DriveCycle | None = None,
 ) -> Run:
-    """A queued run with the architecture's spec frozen as it is now (not dispatched)."""
+    """A queued run with the architecture's spec (and, for test ``cycle``, the cycle's trace)
+    frozen as they are now (not dispatched)."""
     run = Run(
         study=study,
         architecture=architecture,
         test=test,
+        cycle=cycle,
+        cycle_trace=cycle_trace(cycle) if cycle is not None else None,
         strategy=strategy,
         regen=regen,
         spec=architecture.to_spec(),
@@ -104,9 +110,30 @@ def queue_run(
         created_by=user if getattr(user, "is_authenticated", False) else None,
     )
     # The related rows are in hand; validating them again would only re-read them.
-    run.full_clean(exclude=["architecture", "study", "created_by"])
+    run.full_clean(exclude=["architecture", "study", "created_by", "cycle"])
     run.save()
     return run
+
+
+def cycle_trace(cycle: DriveCycle) -> dict[str, Any]:
+    """What a run keeps of its cycle: the name and the series as they are now."""
+    return {
+        "name": cycle.name,
+        "time_s": list(cycle.time_s),
+        "speed_mps": list(cycle.speed_mps),
+        "grade": list(cycle.grade) if cycle.grade else None,
+    }
+
+
+def simcore_cycle(trace: dict[str, Any]) -> Cycle:
+    time_s = np.asarray(trace["time_s"], dtype=float)
+    grade = trace.get("grade")
+    return Cycle(
+        name=trace["name"],
+        time_s=time_s,
+        speed_mps=np.asarray(trace["speed_mps"], dtype=float),
+        grade=np.asarray(grade, dtype=float) if grade else np.zeros_like(time_s),
+    )
 
 
 def submit_run(
@@ -116,9 +143,10 @@ def submit_run(
     regen: bool | None = None,
     *,
     user: Any = None,
+    cycle: DriveCycle | None = None,
 ) -> Run:
     """Create a queued run and dispatch it once the surrounding transaction commits."""
-    run = queue_run(architecture, test, strategy, regen, user=user)
+    run = queue_run(architecture, test, strategy, regen, user=user, cycle=cycle)
     transaction.on_commit(lambda: dispatch([run.id]))
     return run
 
@@ -355,18 +383,27 @@ def simulate(
     strategy: str | None,
     regen: bool | None,
     on_progress: Callable[[int], None] = lambda percent: None,
+    cycle: dict[str, Any] | None = None,
 ) -> tuple[dict, dict[str, dict[str, Any]]]:
     """Figures (the command line's JSON object) and the time series of each part.
 
     ``all`` and ``range`` are run part by part, so progress can be reported between parts
     and each part's series kept; their figures are assembled as simcore.run_test does.
+    ``cycle``: the trace of test ``cycle`` (cycle_trace's form).
     """
     spec = parse_spec(spec_document)
     parts = parts_of(test)
     figures: dict[str, dict] = {}
     series: dict[str, dict[str, Any]] = {}
     for done, part in enumerate(parts, start=1):
-        out = simcore.run_test(spec, part, strategy=strategy, regen=regen, keep_result=True)
+        out = simcore.run_test(
+            spec,
+            part,
+            strategy=strategy,
+            regen=regen,
+            cycle=simcore_cycle(cycle) if cycle is not None else None,
+            keep_result=True,
+        )
         result = out.pop("result", None)
         if result is not None:
             series[part] = _series_of(result)
@@ -416,6 +453,7 @@ def execute_claim(claim: Claim) -> bool:
             run.strategy or None,
             run.regen,
             on_progress=lambda percent: report_progress(claim, percent),
+            cycle=run.cycle_trace,
         )
     except simcore.SimcoreInputError as exc:
         return finish(claim, error=str(exc))

@@ -13,7 +13,7 @@ from evstudy.api.serializers import (
     project_choice_field,
 )
 from simcore.spec import STRATEGIES
-from tradestudy.choices import RunStatus, SimTest
+from tradestudy.choices import CYCLE_TEST, RUN_TEST_CHOICES, RunStatus, SimTest
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -247,11 +247,24 @@ ARCHITECTURES_WITH_PARTS = Architecture.objects.select_related(
 
 class RunCreateSerializer(serializers.Serializer):
     architecture = ScopedPrimaryKeyRelatedField(queryset=ARCHITECTURES_WITH_PARTS)
-    test = serializers.ChoiceField(choices=SimTest.choices)
+    test = serializers.ChoiceField(
+        choices=RUN_TEST_CHOICES, help_text="a shipped test, or cycle (then give cycle)"
+    )
+    cycle = ScopedPrimaryKeyRelatedField(
+        queryset=DriveCycle.objects.all(),
+        required=False,
+        allow_null=True,
+        default=None,
+        help_text="the library cycle (built-in or uploaded) a test 'cycle' run simulates",
+    )
     strategy = StrategyField(required=False, allow_blank=True, default="")
     regen = serializers.BooleanField(required=False, allow_null=True, default=None)
 
     def validate(self, attrs):
+        if (attrs["test"] == CYCLE_TEST) != (attrs["cycle"] is not None):
+            raise serializers.ValidationError(
+                {"cycle": ["give a cycle with test 'cycle', and only then"]}
+            )
         if attrs["strategy"]:
             problem = strategy_error(attrs["strategy"], attrs["test"])
             if problem:
@@ -274,6 +287,7 @@ class RunSerializer(ScopedModelSerializer):
             "architecture",
             "architecture_name",
             "test",
+            "cycle",
             "strategy",
             "regen",
             "status",

@@ -24,7 +24,7 @@ from simcore.errors import CycleError, SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.spec import STRATEGIES
 from tradestudy import jobs
-from tradestudy.choices import CycleSource, RunStatus, SimTest
+from tradestudy.choices import RUN_TEST_CHOICES, CycleSource, RunStatus
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -285,7 +285,8 @@ class RunViewSet(
     delete_own = True  # jobs and evidence: deleted by their creator or an owner
     query_filters = {
         "status": STATUS_FILTER,
-        "test": Filter("test", choices=tuple(SimTest.values)),
+        "test": Filter("test", choices=tuple(value for value, _ in RUN_TEST_CHOICES)),
+        "cycle": Filter("cycle_id", int),
         "strategy": Filter("strategy", choices=("", *STRATEGIES)),
         "architecture": Filter("architecture_id", int),
         "study": Filter("study__uuid", uuid.UUID, description="the study's id"),
@@ -299,7 +300,11 @@ class RunViewSet(
             # name and the id, and not the frozen spec (served by .../spec/). Building and
             # reading the full rows of all three was a third of a read's time under load.
             queryset = queryset.only(
-                *(f.name for f in Run._meta.concrete_fields if f.name != "spec"),
+                *(
+                    f.name
+                    for f in Run._meta.concrete_fields
+                    if f.name not in ("spec", "cycle_trace")
+                ),
                 "architecture__name",
                 "study__uuid",
             )
@@ -331,12 +336,18 @@ class RunViewSet(
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
             access.require_object(request.user, data["architecture"], what="running it")
+            errors = access.check_same_project(
+                access.project_id_of(data["architecture"]), {"cycle": data["cycle"]}
+            )
+            if errors:
+                raise ValidationError(errors)
             return jobs.submit_run(
                 data["architecture"],
                 data["test"],
                 data["strategy"],
                 data["regen"],
                 user=request.user,
+                cycle=data["cycle"],
             )
 
         return submit_once(request, "runs", submit, self._accepted)

@@ -19,7 +19,13 @@ from django.db import models
 
 from evstudy.projects.models import project_field
 from simcore.spec import STRATEGIES
-from tradestudy.choices import STRATEGY_CHOICES, RunStatus, SimTest
+from tradestudy.choices import (
+    CYCLE_TEST,
+    RUN_TEST_CHOICES,
+    STRATEGY_CHOICES,
+    RunStatus,
+    SimTest,
+)
 
 from .architecture import Architecture
 
@@ -114,7 +120,20 @@ class Run(models.Model):
         null=True, blank=True, help_text="the swept parameters' values at this point"
     )
     architecture = models.ForeignKey(Architecture, on_delete=models.PROTECT, related_name="runs")
-    test = models.CharField(max_length=20, choices=SimTest)
+    test = models.CharField(max_length=20, choices=RUN_TEST_CHOICES)
+    cycle = models.ForeignKey(
+        "tradestudy.DriveCycle",
+        on_delete=models.PROTECT,
+        null=True,
+        blank=True,
+        related_name="runs",
+        help_text="the library cycle a 'cycle' run simulates",
+    )
+    cycle_trace = models.JSONField(
+        null=True,
+        blank=True,
+        help_text="the cycle as simulated: name, time_s, speed_mps, grade (frozen at submission)",
+    )
     strategy = models.CharField(
         max_length=10, choices=STRATEGY_CHOICES, blank=True, help_text="blank: the spec's own"
     )
@@ -160,7 +179,19 @@ class Run(models.Model):
 
     def __str__(self) -> str:
         strategy = self.strategy or "spec strategy"
-        return f"{self.architecture} / {self.test} / {strategy} ({self.status})"
+        return f"{self.architecture} / {self.test_label} / {strategy} ({self.status})"
+
+    @property
+    def test_label(self) -> str:
+        """The test, or for a cycle run the cycle's name."""
+        if self.test == CYCLE_TEST and self.cycle_trace:
+            return f"cycle {self.cycle_trace.get('name', '')}"
+        return self.test
+
+    def clean(self) -> None:
+        super().clean()
+        if (self.test == CYCLE_TEST) != (self.cycle_trace is not None):
+            raise ValidationError({"cycle": "a run has a cycle exactly when its test is 'cycle'"})
 
     @property
     def is_finished(self) -> bool:
