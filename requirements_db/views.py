@@ -10,6 +10,7 @@ from django.contrib import messages
 from django.contrib.auth.decorators import login_required
 from django.core.exceptions import PermissionDenied, ValidationError
 from django.db.models import Q
+from django.http import Http404
 from django.shortcuts import get_object_or_404, redirect, render
 from django.urls import reverse
 from django.views.decorators.http import require_POST
@@ -270,8 +271,8 @@ def run_all_scenarios(request):
     where the user is an editor (or in the one project the dashboard shows)."""
     project = request.POST.get("project") or None
     if project is not None:
-        if not project.isdigit() or int(project) >= 2**63:
-            raise PermissionDenied(f"no project {project!r} among yours")
+        if not project.isdigit() or access.role_in(request.user, int(project)) is None:
+            raise Http404("no such project among yours")
         access.require(request.user, int(project), access.WRITE, "running its scenarios")
     elif not may_create(request.user):
         raise PermissionDenied("running scenarios needs the editor role in a project")

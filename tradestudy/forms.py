@@ -158,8 +158,6 @@ class StudyForm(ProjectChoiceMixin, forms.ModelForm):
 
 
 class RunMissingForm(forms.Form):
-    architectures = forms.ModelMultipleChoiceField(queryset=Architecture.objects.all())
+    """The architectures of a comparison (the view answers 404 for one the user cannot see)."""
 
-    def __init__(self, *args, user, **kwargs):
-        super().__init__(*args, **kwargs)
-        scope(self.fields["architectures"], user, act=False)
+    architectures = forms.ModelMultipleChoiceField(queryset=Architecture.objects.all())

@@ -8,6 +8,7 @@ from __future__ import annotations
 from django.contrib import messages
 from django.contrib.auth.decorators import login_required
 from django.db import transaction
+from django.http import Http404
 from django.shortcuts import get_object_or_404, redirect, render
 from django.urls import reverse
 from django.utils import timezone
@@ -52,11 +53,14 @@ def compare(request):
 def run_missing(request):
     """Submit, as one study, the runs the comparison of these architectures lacks (they must
     be of one project, where the user is an editor)."""
-    form = RunMissingForm(request.POST, user=request.user)
+    form = RunMissingForm(request.POST)
     if not form.is_valid():
         messages.error(request, "choose the architectures to run")
         return redirect("tradestudy:compare")
-    architectures = list(form.cleaned_data["architectures"].order_by("name"))
+    chosen = form.cleaned_data["architectures"]
+    architectures = list(access.visible(chosen, request.user).order_by("name"))
+    if len(architectures) != len(chosen):
+        raise Http404("no such architecture in your projects")
     try:
         project_id = access.target_project(request.user, related=architectures)
     except access.ProjectChoiceError as exc:

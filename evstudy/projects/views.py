@@ -82,16 +82,17 @@ def project_detail(request, pk):
     return _page(request, _project(request, pk))
 
 
-def _owned(request, pk) -> Project:
+def _owned(request, pk, what: str = "managing its members") -> Project:
+    """The project ``pk`` if the user is a member (else 404) and an owner (else 403)."""
     project = _project(request, pk)
-    access.require(request.user, project.pk, access.MANAGE, "managing its members")
+    access.require(request.user, project.pk, access.MANAGE, what)
     return project
 
 
 @login_required
 @require_POST
 def project_edit(request, pk):
-    project = _owned(request, pk)
+    project = _owned(request, pk, "changing the project")
     form = ProjectForm(request.POST, instance=project)
     if not form.is_valid():
         project.refresh_from_db()
