@@ -90,23 +90,31 @@ def engineer(transactional_db):
 @pytest.fixture
 def page(browser, live_server, engineer, runner, reference_data):
     """A browser page signed in as ``engineer`` through the login form."""
+    tab = sign_in(browser, live_server.url, "engineer", screenshot=True)
+    yield tab
+    tab.context.close()
+    assert tab.js_errors == [], tab.js_errors
+
+
+def sign_in(browser, base: str, username: str, *, screenshot: bool = False):
+    """A new browser context signed in as ``username`` through the login form; its page has
+    ``base`` (the live server's URL) and ``js_errors``. Close ``tab.context`` when done."""
     context = browser.new_context(viewport={"width": 1400, "height": 1000})
     context.set_default_timeout(30_000)
     tab = context.new_page()
     errors: list[str] = []
     tab.on("pageerror", lambda error: errors.append(str(error)))
-    tab.goto(f"{live_server.url}/requirements/")
+    tab.goto(f"{base}/requirements/")
     assert "/accounts/login/" in tab.url  # every page asks for a login first
-    shoot(tab, "login")
-    tab.fill("#id_username", "engineer")
+    if screenshot:
+        shoot(tab, "login")
+    tab.fill("#id_username", username)
     tab.fill("#id_password", PASSWORD)
     tab.click("button[type=submit]")
     tab.wait_for_url("**/requirements/")
-    tab.base = live_server.url
+    tab.base = base
     tab.js_errors = errors
-    yield tab
-    context.close()
-    assert errors == [], errors
+    return tab
 
 
 def shoot(tab, name: str) -> None:
