@@ -1,0 +1,1 @@
+"""The project roles on every endpoint of the API."""
