@@ -220,9 +220,10 @@ def check_bounds(document: dict, paths: list[str], bounds: Any) -> dict[str, lis
     return out
 
 
-def check_targets(document: dict, targets: Any) -> list[dict]:
-    """Targets as stored: logs by DriveLog id (which must exist and fit the vehicle), or
-    measured results as simcore.calibration.parse_target reads them."""
+def check_targets(document: dict, targets: Any, *, project_id: int) -> list[dict]:
+    """Targets as stored: logs by DriveLog id (which must exist in the architecture's project
+    ``project_id`` and fit the vehicle), or measured results as simcore.calibration.parse_target
+    reads them."""
     if not isinstance(targets, list) or not targets:
         raise ValidationError({"targets": "give at least one target"})
     out = []
@@ -236,7 +237,7 @@ def check_targets(document: dict, targets: Any) -> list[dict]:
                 raise ValidationError({"targets": f"{where}: unknown key {unknown[0]!r}"})
             log_id = target["log"]
             log = (
-                DriveLog.objects.filter(pk=log_id).first()
+                DriveLog.objects.filter(pk=log_id, project_id=project_id).first()
                 if isinstance(log_id, int) and not isinstance(log_id, bool)
                 else None
             )
@@ -288,7 +289,7 @@ def submit_calibration(
     document = architecture.to_spec()
     paths = check_parameters(document, parameters)
     checked_bounds = check_bounds(document, paths, bounds)
-    checked_targets = check_targets(document, targets)
+    checked_targets = check_targets(document, targets, project_id=architecture.project_id)
     if not 1 <= max_nfev <= MAX_NFEV_LIMIT:
         raise ValidationError({"max_nfev": f"must lie within 1-{MAX_NFEV_LIMIT}"})
     if name and Architecture.objects.filter(name=name).exists():

@@ -23,8 +23,10 @@ class ProjectRole(permissions.BasePermission):
             access.require_object(user, obj, access.READ)
             if user.is_superuser or access.may_delete_own(user, obj):
                 return True
+            project = access.describe(access.project_id_of(obj))
             raise exceptions.PermissionDenied(
-                "only its creator (an editor) or an owner of the project may delete it"
+                f"deleting it needs the owner role in {project}, or to be its creator "
+                f"with the editor role (you: {access.role_in(user, access.project_id_of(obj))})"
             )
         access.require_object(user, obj, getattr(view, "write_role", access.WRITE))
         return True

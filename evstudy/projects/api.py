@@ -44,11 +44,12 @@ class MembershipSerializer(ScopedModelSerializer):
         read_only_fields = ["created_at"]
 
     def validate(self, attrs):
-        attrs = super().validate(attrs)
         request = self.context["request"]
         if self.instance is None:
+            # the owner role first, so a refusal names the role it takes
             access.require(request.user, attrs["project"].pk, access.MANAGE, "adding members")
-        else:
+        attrs = super().validate(attrs)
+        if self.instance is not None:
             for field in ("project", "user"):
                 if field in attrs and attrs[field] != getattr(self.instance, field):
                     raise serializers.ValidationError({field: ["cannot be changed"]})

@@ -176,7 +176,7 @@ class VerificationSerializer(ScopedModelSerializer):
             raise serializers.ValidationError(
                 {"non_field_errors": ["give one of a run, a test_log or a validation"]}
             )
-        return attrs
+        return super().validate(attrs)
 
 
 class RequirementImportSerializer(serializers.Serializer):
