@@ -171,6 +171,9 @@ def _detail(request, requirement, bound_form=None):
         .values_list("pk", flat=True)
     )
     status_.children = [c for c in status_.children if c.requirement.pk in shown_children]
+    parent = requirement.parent
+    if parent is not None and not _requirements(request).filter(pk=parent.pk).exists():
+        parent = None
     editable = {c.test_case.pk for c in status_.cases if may_edit(request.user, c.test_case)}
     forms_by_case = {}
     for case in status_.cases:
@@ -189,6 +192,7 @@ def _detail(request, requirement, bound_form=None):
             "cases": cases,
             "charts": [c["chart"] for c in cases if c["chart"]],
             "children": status_.children,
+            "parent": parent,
             "editable": editable,
         },
         status=400 if bound_form is not None else 200,

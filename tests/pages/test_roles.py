@@ -148,6 +148,10 @@ def test_an_editor_is_refused_the_members_and_a_viewer_of_p_who_edits_q_p_s_jobs
     mixed = user("mixed", Role.VIEWER, team.p)
     join(mixed, Role.EDITOR, team.q)
     signed_in(client, mixed)
+    # P's objects are seen, but the forms offer only what the user may act on: Q's
+    for url in ("/validations/new/", "/sweeps/new/", "/calibrations/new/"):
+        assert offered(client.get(url), "architecture") == [f"{team.q_arch.name} ({team.q.name})"]
+    assert client.get("/studies/new/").context["form"].single_project == team.q
     before = row_counts()
     refused = (
         "/architectures/new/",
