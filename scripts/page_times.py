@@ -97,7 +97,13 @@ def main() -> int:
     from django.test.utils import setup_test_environment
 
     setup_test_environment()  # lets the test client run against the configured database
+    from evstudy.projects.models import Membership, default_project
+
     user, _ = get_user_model().objects.get_or_create(username="page-times")
+    # the reference data is in the default project: a viewer sees every page of it
+    Membership.objects.get_or_create(
+        project=default_project(), user=user, defaults={"role": "viewer"}
+    )
     client = Client()
     client.force_login(user)
     rows, bad = [], 0
