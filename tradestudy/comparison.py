@@ -245,7 +245,7 @@ def run_chart(run: Run, part: str, chart_id: str = "chart-run") -> dict:
     mph = 1 / MPH_TO_MPS
     return {
         "id": chart_id,
-        "title": f"{run.architecture.name}: {part}",
+        "title": f"{run.architecture.name}: {run.test_label if part == run.test else part}",
         "fetch": [
             {
                 "url": series_url(run, part, "speed_mps,reference_mps"),

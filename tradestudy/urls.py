@@ -2,7 +2,7 @@
 
 from django.urls import path
 
-from . import analysis_views, views
+from . import analysis_views, cycle_views, views
 
 app_name = "tradestudy"
 
@@ -22,6 +22,9 @@ urlpatterns = [
         analysis_views.architecture_import_fastsim,
         name="architecture-import-fastsim",
     ),
+    path("cycles/", cycle_views.cycle_list, name="cycle-list"),
+    path("cycles/<int:pk>/", cycle_views.cycle_detail, name="cycle-detail"),
+    path("cycles/<int:pk>/run/", cycle_views.cycle_run, name="cycle-run"),
     path("validations/", analysis_views.validation_list, name="validation-list"),
     path("validations/new/", analysis_views.validation_new, name="validation-new"),
     path("validations/<uuid:pk>/", analysis_views.validation_detail, name="validation-detail"),

@@ -19,7 +19,14 @@ from tests.jobs.conftest import vehicle_document
 from tests.members import join
 from tradestudy import analysis
 from tradestudy.jobs import execute_run, queue_run
-from tradestudy.models import Architecture, RiskMatrix, Study, Sweep, TradeOffMatrix
+from tradestudy.models import (
+    Architecture,
+    DriveCycle,
+    RiskMatrix,
+    Study,
+    Sweep,
+    TradeOffMatrix,
+)
 from tradestudy.reference_data import load_reference_data
 from tradestudy.services import architecture_from_spec
 
@@ -51,6 +58,7 @@ class Team:
     run_case: TestCase
     run_requirement: Requirement
     q_arch: Architecture
+    cycle: DriveCycle
     extra: dict = field(default_factory=dict)
 
     def detail_urls(self) -> list[str]:
@@ -65,6 +73,7 @@ class Team:
             f"/validations/{self.validation.pk}/",
             f"/calibrations/{self.calibration.pk}/",
             f"/projects/{self.p.pk}/",
+            f"/cycles/{self.cycle.pk}/",
         ]
 
     def compare_url(self) -> str:
@@ -84,6 +93,7 @@ class Team:
             "/studies/new/",
             "/sweeps/",
             "/sweeps/new/",
+            "/cycles/",
             "/validations/",
             "/validations/new/",
             "/calibrations/",
@@ -103,6 +113,7 @@ class Team:
             self.requirement.identifier,
             self.run_case.identifier,
             self.arch.name,
+            self.cycle.name,
         ]
 
     def actions(self) -> list[tuple[str, Any]]:
@@ -201,6 +212,15 @@ class Team:
             ),
             (f"/projects/{p}/members/{membership.pk}/remove/", dict),
             (f"/projects/{p}/edit/", lambda: {"name": "Renamed", "description": ""}),
+            (
+                "/cycles/",
+                lambda: {
+                    "project": p,
+                    "name": "Refused cycle",
+                    "file": csv_file("time_s,speed_mps\n0,0\n1,1\n", "trace.csv"),
+                },
+            ),
+            (f"/cycles/{self.cycle.pk}/run/", lambda: {"architecture": arch.pk}),
         ]
 
 
@@ -257,4 +277,10 @@ def make_team(*, run: bool = True) -> Team:
         run_case=TestCase.objects.get(identifier="TC-PERF-001"),
         run_requirement=Requirement.objects.get(identifier="PSC-PERF-001"),
         q_arch=q_arch,
+        cycle=DriveCycle.objects.create(
+            name="P's test-track loop",
+            time_s=[0.0, 10.0, 20.0, 30.0],
+            speed_mps=[0.0, 10.0, 10.0, 0.0],
+            project=p,
+        ),
     )

@@ -106,6 +106,8 @@ def test_a_viewer_sees_no_action_and_a_note(client, team):
         f"/requirements/{team.requirement.pk}/": 'class="run-scenario"',
         team.compare_url(): 'id="run-missing"',
         f"/projects/{team.p.pk}/": 'id="member-form"',
+        f"/cycles/{team.cycle.pk}/": 'id="cycle-run-form"',
+        "/cycles/": 'id="cycle-form"',
     }
     for url, action in pages.items():
         html = client.get(url).content.decode()

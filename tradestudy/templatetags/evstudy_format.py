@@ -18,3 +18,14 @@ def figure(value, decimals=None):
 @register.filter
 def has_chart(charts, chart_id):
     return any(chart.get("id") == chart_id for chart in charts or [])
+
+
+METRES_PER_MILE = 1609.344
+
+
+@register.filter
+def miles(metres):
+    """A distance in metres as miles (for ``|figure``); a non-number stays as it is."""
+    if isinstance(metres, bool) or not isinstance(metres, (int, float)):
+        return metres
+    return metres / METRES_PER_MILE
