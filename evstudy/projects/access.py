@@ -11,7 +11,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from django.core.exceptions import PermissionDenied
+from django.db import connection
 from django.db.models import Model, Q, QuerySet
+from django.db.models.expressions import RawSQL
 
 from .models import RANK, Membership, Project, Role
 
@@ -57,6 +59,22 @@ def projects_for(user, role: str = READ) -> QuerySet[Project]:
     return Project.objects.filter(memberships__user=user, memberships__role__in=allowed)
 
 
+def _member_of(user, role: str) -> RawSQL:
+    """SELECT the ids of the projects where ``user`` holds ``role`` or better. Written out:
+    this runs on every request, and building it as a queryset cost more than the query."""
+    quote = connection.ops.quote_name
+    sql = (
+        f"SELECT {quote('project_id')} FROM {quote(Membership._meta.db_table)} "
+        f"WHERE {quote('user_id')} = %s"
+    )
+    params: list = [user.pk]
+    allowed = [r.value for r, rank in RANK.items() if rank >= RANK[role]]
+    if len(allowed) < len(RANK):
+        sql += f" AND {quote('role')} IN ({', '.join(['%s'] * len(allowed))})"
+        params += allowed
+    return RawSQL(sql, params)
+
+
 def visible(queryset: QuerySet, user, role: str = READ) -> QuerySet:
     """The rows of ``queryset`` that ``user`` may see (or, with ``role``, act on as that role).
     Shared library rows are seen by every signed-in user and changed by superusers only."""
@@ -66,9 +84,7 @@ def visible(queryset: QuerySet, user, role: str = READ) -> QuerySet:
     if not user.is_authenticated:
         return queryset.none()
     path = model.project_path
-    allowed = [r for r, rank in RANK.items() if rank >= RANK[role]]
-    member_of = Membership.objects.filter(user=user, role__in=allowed).values("project_id")
-    condition = Q(**{f"{path}__in": member_of})
+    condition = Q(**{f"{path}__in": _member_of(user, role)})
     if getattr(model, "project_shared", False) and role == READ:
         condition |= Q(**{f"{path}__isnull": True})
     return queryset.filter(condition)
