@@ -88,8 +88,14 @@ def env_choice(name: str, default: str, choices: tuple[str, ...]) -> str:
     return value.strip().upper()
 
 
-def env_database(name: str, default: str) -> dict[str, Any]:
-    """A DATABASES entry from a URL dj-database-url understands (postgres://, sqlite:///...)."""
+def env_database(name: str, default: str, *, prepared_statements: bool = True) -> dict[str, Any]:
+    """A DATABASES entry from a URL dj-database-url understands (postgres://, sqlite:///...).
+
+    ``prepared_statements``: on PostgreSQL, bind parameters on the server and let psycopg
+    prepare a statement run five times on a connection, so that the same query (a run read
+    under load, with its project check) is planned once per connection instead of once per
+    request. A transaction-pooling PgBouncer without prepared-statement support needs it off.
+    """
     url = env_str(name, default)
     try:
         config = dj_database_url.parse(url, conn_max_age=60, conn_health_checks=True)
@@ -99,6 +105,11 @@ def env_database(name: str, default: str) -> dict[str, Any]:
         ) from None
     if not config.get("ENGINE"):
         raise ImproperlyConfigured(f"{name} is not a usable database URL: {url!r}")
+    if prepared_statements and config["ENGINE"] == "django.db.backends.postgresql":
+        # a copy: dj-database-url may hand out the same OPTIONS dict to every call
+        options = config["OPTIONS"] = dict(config.get("OPTIONS") or {})
+        options.setdefault("server_side_binding", True)
+        options.setdefault("prepare_threshold", 5)
     if config["ENGINE"] == "django.db.backends.sqlite3":
         # SQLite does not pool connections across threads the way a server does.
         config["CONN_MAX_AGE"] = 0

@@ -59,6 +59,27 @@ def test_it_reads_a_postgres_url(monkeypatch):
     assert config["USER"] == "team"
 
 
+def test_postgresql_prepares_repeated_statements_unless_told_not_to(monkeypatch):
+    monkeypatch.setenv("DATABASE_URL", "postgres://team:pw@db.example:5433/evstudy")
+    options = env_database("DATABASE_URL", "sqlite:///unused")["OPTIONS"]
+    assert (options["server_side_binding"], options["prepare_threshold"]) == (True, 5)
+    plain = env_database("DATABASE_URL", "sqlite:///unused", prepared_statements=False)
+    assert "server_side_binding" not in plain.get("OPTIONS", {})
+    monkeypatch.delenv("DATABASE_URL")
+    sqlite = env_database("DATABASE_URL", "sqlite:////tmp/x.sqlite3")
+    assert "server_side_binding" not in sqlite.get("OPTIONS", {})
+
+
+@pytest.mark.django_db
+def test_the_test_database_connection_prepares_statements():
+    from django.db import connection
+
+    if connection.vendor != "postgresql":
+        pytest.skip("prepared statements are PostgreSQL's")
+    connection.ensure_connection()
+    assert connection.connection.prepare_threshold == 5
+
+
 @pytest.mark.parametrize("url", ["foo://x/y", "not a url at all"])
 def test_it_refuses_a_database_url_it_cannot_use(monkeypatch, url):
     monkeypatch.setenv("DATABASE_URL", url)
