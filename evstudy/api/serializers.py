@@ -102,6 +102,20 @@ class ScopedModelSerializer(serializers.ModelSerializer):
         return check_project(self, attrs, self.Meta.model)
 
 
+class BuiltOnceFieldsMixin:
+    """For a read-only ModelSerializer on a hot path: the fields it builds from the model (the
+    introspection is half of what serialising a run costs) are built once per class and copied
+    for each use. Only for serializers whose fields depend on nothing but their Meta."""
+
+    def get_fields(self):
+        cls = type(self)
+        built = cls.__dict__.get("_built_fields")
+        if built is None:
+            built = super().get_fields()
+            cls._built_fields = built
+        return copy.deepcopy(built)
+
+
 class ModelCleanSerializer(ScopedModelSerializer):
     """A ScopedModelSerializer that also runs the model's ``full_clean()``.
 

@@ -128,3 +128,14 @@ def test_it_lets_only_the_owner_or_staff_delete_a_run(
     assert member_api.delete(location).status_code == 403
     assert api.delete(location).status_code == 204
     assert Run.objects.count() == 0
+
+
+def test_a_runs_links_are_its_actions_urls(api, architecture, no_dispatch):
+    from django.urls import reverse
+
+    links = submit(api, architecture=architecture.pk, test="udds").json()["links"]
+    run = Run.objects.get()
+    for link, name in (("self", "detail"), ("results", "results"), ("series", "series")):
+        assert links[link] == reverse(f"api:run-{name}", args=[run.pk])
+    assert links["spec"] == reverse("api:run-spec", args=[run.pk])
+    assert links["results_csv"] == f"{links['results']}?format=csv"

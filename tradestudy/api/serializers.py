@@ -7,6 +7,7 @@ from drf_spectacular.utils import extend_schema_field
 from rest_framework import serializers
 
 from evstudy.api.serializers import (
+    BuiltOnceFieldsMixin,
     ModelCleanSerializer,
     ScopedModelSerializer,
     ScopedPrimaryKeyRelatedField,
@@ -224,14 +225,16 @@ def runs_by_status(runs) -> dict[str, int]:
 
 
 def run_links(run: Run) -> dict[str, str]:
-    series = api_path("run-series", run.pk)
+    # The actions' URLs are the run's URL and their url_path (a test holds them to reverse()):
+    # a read of a run under load is cheaper without five more reverse() calls.
+    own = api_path("run-detail", run.pk)
     return {
-        "self": api_path("run-detail", run.pk),
-        "results": api_path("run-results", run.pk),
-        "results_csv": f"{api_path('run-results', run.pk)}?format=csv",
-        "series": series,
-        "series_csv": f"{series}?format=csv",
-        "spec": api_path("run-spec", run.pk),
+        "self": own,
+        "results": f"{own}results/",
+        "results_csv": f"{own}results/?format=csv",
+        "series": f"{own}series/",
+        "series_csv": f"{own}series/?format=csv",
+        "spec": f"{own}spec/",
         "architecture": api_path("architecture-detail", run.architecture_id),
     }
 
@@ -272,7 +275,7 @@ class RunCreateSerializer(serializers.Serializer):
         return attrs
 
 
-class RunSerializer(ScopedModelSerializer):
+class RunSerializer(BuiltOnceFieldsMixin, ScopedModelSerializer):
     # Declared with allow_null (a run outside a study has none) and a strategy that may be blank.
     study = serializers.SlugRelatedField(slug_field="uuid", read_only=True, allow_null=True)
     strategy = spec_strategy_field()
