@@ -19,14 +19,20 @@ def _differs(instance: models.Model, name: str, value: Any) -> bool:
 
 
 def sync_row(
-    model: type[models.Model], lookup: dict[str, Any], values: dict[str, Any]
+    model: type[models.Model],
+    lookup: dict[str, Any],
+    values: dict[str, Any],
+    *,
+    among: models.QuerySet | None = None,
 ) -> tuple[models.Model, bool, bool]:
-    """Get the row matching ``lookup`` and give it ``values``; return (row, created, changed).
+    """Get the row matching ``lookup`` (among the rows of ``among``, default all) and give it
+    ``values``; return (row, created, changed).
 
     The row is validated with full_clean() before it is written, so bad reference data fails
     with the field at fault instead of reaching the database.
     """
-    instance = model._default_manager.filter(**lookup).first()
+    rows = model._default_manager.all() if among is None else among
+    instance = rows.filter(**lookup).first()
     if instance is None:
         instance = model(**lookup, **values)
         instance.full_clean()

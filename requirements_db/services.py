@@ -35,8 +35,7 @@ from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.db.models import Max, OuterRef, Subquery
 
-from evstudy.projects import access
-from evstudy.projects.models import Project
+from evstudy.projects.models import Project, default_project
 from evstudy.sync import sync_row
 from requirements_db.choices import (
     METRICS,
@@ -687,8 +686,8 @@ def apply_requirement_set(
     """Create or update the requirements, legs and cases of a requirement-set dict (the
     fixture file's shape), keyed by identifier; return change counts.
 
-    ``project`` (a Project or an id): new rows go there, identifiers are looked up there, and an
-    identifier another project holds is refused; None: the default project for new rows.
+    ``project`` (a Project or an id; None: the default project): identifiers are the
+    project's, looked up and created there; another project may use the same ones.
 
     All or nothing: a row that is refused (full_clean) or a reference to an identifier that is
     neither in the set nor in the database raises RequirementSetError, naming the item by
@@ -701,29 +700,22 @@ def apply_requirement_set(
     def note(created: bool, changed: bool) -> None:
         counts["created" if created else "changed"] += int(created or changed)
 
-    owner = None
-    if project is not None:
+    if project is None:
+        owner = default_project()
+    else:
         owner = project if isinstance(project, Project) else Project.objects.get(pk=project)
 
     def synced(kind: str, index: int, model: type, item: dict, values: dict):
-        if owner is not None:
-            existing = model.objects.filter(identifier=item["identifier"]).first()
-            if existing is not None and access.project_id_of(existing) != owner.pk:
-                raise RequirementSetError(
-                    where(kind, index),
-                    f"identifier: {item['identifier']!r} belongs to another project",
-                )
-            if model.project_path == "project":
-                values = {**values, "project": owner}
+        if model.project_path == "project":
+            values = {**values, "project": owner}
+        among = model.objects.filter(**{model.project_path: owner})
         try:
-            return sync_row(model, {"identifier": item["identifier"]}, values)
+            return sync_row(model, {"identifier": item["identifier"]}, values, among=among)
         except ValidationError as exc:
             raise RequirementSetError(where(kind, index), _messages(exc)) from None
 
     def lookup(kind: str, index: int, model: type, known: dict, identifier: str, field: str):
-        rows = model.objects.filter(identifier=identifier)
-        if owner is not None:
-            rows = rows.filter(**{model.project_path: owner})
+        rows = model.objects.filter(identifier=identifier, **{model.project_path: owner})
         row = known.get(identifier) or rows.first()
         if row is None:
             raise RequirementSetError(

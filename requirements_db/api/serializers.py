@@ -12,6 +12,7 @@ from evstudy.api.serializers import (
     ScopedPrimaryKeyRelatedField,
     project_choice_field,
 )
+from evstudy.projects.models import Project
 from requirements_db.models import (
     ChangeRecord,
     Requirement,
@@ -24,14 +25,46 @@ from requirements_db.services import TestLogError, _log_value, staleness
 from tradestudy.models import Run, ValidationRun
 
 
-class RequirementSerializer(ModelCleanSerializer):
+class IdentifierInProjectMixin:
+    """An identifier is unique within its project (another project may use it): checked once
+    the project is known (ScopedModelSerializer's project rules), and named on ``identifier``.
+    The serializer declares ``project`` and no unique-together validator, which would want the
+    project before it is chosen."""
+
+    def validate(self, attrs):
+        attrs = super().validate(attrs)
+        instance = self.instance
+        identifier = attrs.get("identifier", getattr(instance, "identifier", None))
+        project = attrs.get("project", getattr(instance, "project", None))
+        model = self.Meta.model
+        clash = model.objects.filter(project=project, identifier=identifier)
+        if instance is not None:
+            clash = clash.exclude(pk=instance.pk)
+        if clash.exists():
+            raise serializers.ValidationError(
+                {"identifier": [f"{identifier!r} is used by another row of this project"]}
+            )
+        return attrs
+
+
+def project_field() -> ScopedPrimaryKeyRelatedField:
+    return ScopedPrimaryKeyRelatedField(
+        queryset=Project.objects.all(),
+        required=False,
+        help_text="the project (default: your only project with the editor role)",
+    )
+
+
+class RequirementSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
     status = serializers.SerializerMethodField(help_text="verified, failed, not_verified, stale")
     test_cases = ScopedPrimaryKeyRelatedField(many=True, read_only=True)
+    project = project_field()
     links = serializers.SerializerMethodField()
 
     class Meta:
         model = Requirement
         fields = "__all__"
+        validators = []  # IdentifierInProjectMixin
 
     @extend_schema_field(
         serializers.ChoiceField(choices=["verified", "failed", "not_verified", "stale"])
@@ -53,10 +86,13 @@ class RequirementSerializer(ModelCleanSerializer):
         }
 
 
-class TestLegSerializer(ModelCleanSerializer):
+class TestLegSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
+    project = project_field()
+
     class Meta:
         model = TestLeg
         fields = "__all__"
+        validators = []  # IdentifierInProjectMixin
 
 
 class TestCaseSerializer(ModelCleanSerializer):

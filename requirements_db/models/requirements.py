@@ -60,7 +60,9 @@ class MeasurableMixin(models.Model):
 class Requirement(MeasurableMixin):
     """One requirement of the PSC, possibly refining a parent requirement."""
 
-    identifier = models.CharField(max_length=50, unique=True, help_text="e.g. PSC-PERF-001")
+    identifier = models.CharField(
+        max_length=50, help_text="e.g. PSC-PERF-001; unique within the project"
+    )
     title = models.CharField(max_length=200)
     text = models.TextField()
     category = models.CharField(max_length=20, choices=Category)
@@ -82,6 +84,11 @@ class Requirement(MeasurableMixin):
 
     class Meta:
         ordering = ["identifier"]
+        constraints = [
+            models.UniqueConstraint(
+                fields=["project", "identifier"], name="requirement_identifier_per_project"
+            )
+        ]
 
     def __str__(self) -> str:
         return f"{self.identifier} {self.title}"
@@ -104,7 +111,9 @@ class TestLeg(models.Model):
 
     __test__ = False  # not a pytest test class despite the name
 
-    identifier = models.CharField(max_length=50, unique=True, help_text="e.g. TL-PERF")
+    identifier = models.CharField(
+        max_length=50, help_text="e.g. TL-PERF; unique within the project"
+    )
     name = models.CharField(max_length=200)
     kind = models.CharField(max_length=30, choices=TestLegKind)
     description = models.TextField(blank=True)
@@ -116,6 +125,11 @@ class TestLeg(models.Model):
 
     class Meta:
         ordering = ["order", "identifier"]
+        constraints = [
+            models.UniqueConstraint(
+                fields=["project", "identifier"], name="test_leg_identifier_per_project"
+            )
+        ]
 
     def __str__(self) -> str:
         return f"{self.identifier} {self.name}"
@@ -126,7 +140,9 @@ class TestCase(MeasurableMixin):
 
     __test__ = False  # not a pytest test class despite the name
 
-    identifier = models.CharField(max_length=50, unique=True, help_text="e.g. TC-PERF-001")
+    identifier = models.CharField(
+        max_length=50, help_text="e.g. TC-PERF-001; unique within the project of its leg"
+    )
     title = models.CharField(max_length=200)
     leg = models.ForeignKey(TestLeg, on_delete=models.PROTECT, related_name="test_cases")
     description = models.TextField(blank=True)
@@ -155,6 +171,13 @@ class TestCase(MeasurableMixin):
 
     class Meta:
         ordering = ["identifier"]
+        constraints = [
+            # the project's uniqueness is clean()'s (the project is the leg's); within a leg,
+            # the database holds it too
+            models.UniqueConstraint(
+                fields=["leg", "identifier"], name="test_case_identifier_per_leg"
+            )
+        ]
 
     def __str__(self) -> str:
         return f"{self.identifier} {self.title}"
@@ -162,6 +185,14 @@ class TestCase(MeasurableMixin):
     def clean(self) -> None:
         super().clean()
         self.clean_measurable()
+        if self.leg_id is not None and self.identifier:
+            clash = TestCase.objects.filter(
+                identifier=self.identifier, leg__project_id=self.leg.project_id
+            ).exclude(pk=self.pk)
+            if clash.exists():
+                raise ValidationError(
+                    {"identifier": "a test case with this identifier exists in the project"}
+                )
         signals = self.required_signals
         if not isinstance(signals, list) or not all(isinstance(s, str) for s in signals):
             raise ValidationError({"required_signals": "must be a list of signal names"})
