@@ -306,8 +306,9 @@ def verify_scenarios(
 def verify_with_reference_runs(
     architecture: Any, *, user: Any = None, only_outdated: bool = True
 ) -> list[Verification]:
-    """Judge every simulated test case by the newest succeeded run of ``architecture`` on its
-    test (the spec's own strategy and regen setting, as the reference study runs them).
+    """Judge every simulated test case of the architecture's project by the newest succeeded
+    run of ``architecture`` on its test (the spec's own strategy and regen setting, as the
+    reference study runs them).
 
     With ``only_outdated`` a test case whose newest evidence is current is skipped, so a second
     call after an unchanged reference study judges nothing again.
@@ -315,7 +316,8 @@ def verify_with_reference_runs(
     from tradestudy.models import Run
 
     made = []
-    cases = TestCase.objects.filter(scenario="").exclude(test="").exclude(metric="")
+    cases = TestCase.objects.filter(scenario="", leg__project_id=architecture.project_id)
+    cases = cases.exclude(test="").exclude(metric="")
     for test_case in cases.order_by("identifier"):
         if only_outdated:
             evidence = case_evidence(test_case)

@@ -292,8 +292,10 @@ def submit_calibration(
     checked_targets = check_targets(document, targets, project_id=architecture.project_id)
     if not 1 <= max_nfev <= MAX_NFEV_LIMIT:
         raise ValidationError({"max_nfev": f"must lie within 1-{MAX_NFEV_LIMIT}"})
-    if name and Architecture.objects.filter(name=name).exists():
-        raise ValidationError({"name": "an architecture with this name already exists"})
+    if name and Architecture.objects.filter(project_id=architecture.project_id, name=name).exists():
+        raise ValidationError(
+            {"name": "an architecture with this name already exists in the project"}
+        )
     job = CalibrationJob(
         architecture=architecture,
         parameters=paths,
@@ -331,13 +333,15 @@ def _simcore_targets(stored: list[dict]) -> list[dict]:
     return out
 
 
-def calibrated_name(original: str, today: dt.date, requested: str = "") -> str:
-    """``<name> (calibrated YYYY-MM-DD)``, numbered when that name is taken."""
+def calibrated_name(
+    original: str, today: dt.date, requested: str = "", *, project_id: int | None = None
+) -> str:
+    """``<name> (calibrated YYYY-MM-DD)``, numbered when that name is taken in the project."""
     if requested:
         return requested
     base = f"{original} (calibrated {today.isoformat()})"
     name, n = base, 2
-    while Architecture.objects.filter(name=name).exists():
+    while Architecture.objects.filter(project_id=project_id, name=name).exists():
         name, n = f"{base} #{n}", n + 1
     return name
 
@@ -364,7 +368,12 @@ def execute_calibration(claim: jobs.Claim) -> bool:
         from tradestudy.services import architecture_from_spec
 
         document = dict(result.document)
-        document["name"] = calibrated_name(job.architecture.name, timezone.localdate(), job.name)
+        document["name"] = calibrated_name(
+            job.architecture.name,
+            timezone.localdate(),
+            job.name,
+            project_id=job.architecture.project_id,
+        )
         version = architecture_from_spec(document, project=job.architecture.project_id)
         version.derived_from = job.architecture
         version.save(update_fields=["derived_from"])

@@ -288,14 +288,16 @@ class CalibrationForm(ArchitectureJobForm):
         return out or None
 
     def clean_name(self):
-        name = self.cleaned_data.get("name", "").strip()
-        if name and Architecture.objects.filter(name=name).exists():
-            raise ValidationError("an architecture with this name already exists")
-        return name
+        return self.cleaned_data.get("name", "").strip()
 
     def clean(self):
         cleaned = super().clean()
         cleaned["regen"] = regen_value(cleaned.get("regen"))
+        name, architecture = cleaned.get("name"), cleaned.get("architecture")
+        if name and architecture is not None:
+            taken = Architecture.objects.filter(project_id=architecture.project_id, name=name)
+            if taken.exists():
+                self.add_error("name", "an architecture with this name already exists here")
         return cleaned
 
 

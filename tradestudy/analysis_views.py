@@ -596,8 +596,9 @@ def architecture_import_fastsim(request):
         document = form.document
         if form.cleaned_data["name"]:
             document["name"] = form.cleaned_data["name"]
-        if Architecture.objects.filter(name=document.get("name")).exists():
-            form.add_error("name", "an architecture with this name already exists")
+        project = form.cleaned_data["project"]
+        if Architecture.objects.filter(project=project, name=document.get("name")).exists():
+            form.add_error("name", "an architecture with this name already exists in the project")
         else:
             try:
                 with transaction.atomic():

@@ -7,6 +7,7 @@ from django.core.exceptions import ValidationError
 from django.forms.models import construct_instance
 
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
+from evstudy.projects.models import unique_in_project
 from simcore.spec import SCHEMA, STRATEGIES
 from tradestudy.choices import SimTest
 from tradestudy.comparison import TRACE_CYCLES
@@ -103,9 +104,12 @@ class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
             super()._post_clean()
             return
         # clean() has reported the missing drive unit; the model's clean would say it again,
-        # so check only what else the row must satisfy (a unique name).
+        # so check only what else the row must satisfy (a name unique in its project).
         construct_instance(self, self.instance, self._meta.fields, self._meta.exclude)
-        self.validate_unique()
+        try:
+            unique_in_project(self.instance, "name")
+        except ValidationError as exc:
+            self._update_errors(exc)
 
 
 class StudyForm(ProjectChoiceMixin, forms.ModelForm):

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from django.db import transaction
 
+from evstudy.projects.models import default_project
 from requirements_db.services import load_requirement_set
 from tradestudy.models import Architecture, DriveUnit, RiskMatrix
 from tradestudy.services import (
@@ -53,7 +54,7 @@ def architectures_by_file(vehicles_dir: Path) -> dict[str, Architecture]:
     out = {}
     for path in sorted(vehicles_dir.glob("*.json")):
         name = json.loads(path.read_text(encoding="utf-8"))["name"]
-        out[path.stem] = Architecture.objects.get(name=name)
+        out[path.stem] = Architecture.objects.get(project=default_project(), name=name)
     return out
 
 
@@ -86,7 +87,7 @@ def load_reference_data(fixtures_dir: Path) -> LoadReport:
     trade_path = fixtures_dir / "risk" / "trade_off_matrix.json"
     if trade_path.exists():
         data = json.loads(trade_path.read_text(encoding="utf-8"))
-        risk_matrices = {m.name: m for m in RiskMatrix.objects.all()}
+        risk_matrices = {m.name: m for m in RiskMatrix.objects.filter(project=default_project())}
         report.add("trade-off rows", load_trade_off_matrix(data, architectures, risk_matrices))
 
     study_path = fixtures_dir / "studies" / "reference_study.json"

@@ -16,7 +16,7 @@ from typing import Any
 from django.db import transaction
 from django.db.models import Q
 
-from evstudy.projects.models import Project
+from evstudy.projects.models import Project, default_project
 from evstudy.sync import sync_row
 from simcore.cycles import BUILTIN_CYCLES, load_cycle_csv
 from simcore.spec import parse_spec
@@ -157,7 +157,9 @@ def load_architecture_file(path: str | Path) -> tuple[Architecture, bool]:
     left untouched.
     """
     document = json.loads(Path(path).read_text(encoding="utf-8"))
-    existing = Architecture.objects.filter(name=document.get("name")).first()
+    existing = Architecture.objects.filter(
+        project=default_project(), name=document.get("name")
+    ).first()
     if existing is not None and existing.to_spec() == document:
         return existing, False
     return architecture_from_spec(document, architecture=existing), True
@@ -256,7 +258,10 @@ def load_risk_matrix(data: dict, architectures: dict[str, Architecture]) -> int:
     """
     writes = 0
     matrix, created, changed = sync_row(
-        RiskMatrix, {"name": data["name"]}, {"description": data.get("description", "")}
+        RiskMatrix,
+        {"name": data["name"]},
+        {"description": data.get("description", "")},
+        among=RiskMatrix.objects.filter(project=default_project()),
     )
     writes += created or changed
     wanted = {architectures[key].pk for key in data["architectures"]}
@@ -365,8 +370,9 @@ def load_trade_off_matrix(
     risk_matrix = risk_matrices.get(data.get("risk_matrix", ""))
     matrix, created, changed = sync_row(
         TradeOffMatrix,
-        {"name": data["name"]},
-        {
+        among=TradeOffMatrix.objects.filter(project=default_project()),
+        lookup={"name": data["name"]},
+        values={
             "description": data.get("description", ""),
             "risk_matrix": risk_matrix,
             "normalisation": data.get("normalisation", "min_max"),
@@ -460,8 +466,9 @@ def load_study(data: dict, architectures: dict[str, Architecture]) -> Study:
     """Create or update a study definition (not its runs) from fixture data."""
     study, _, _ = sync_row(
         Study,
-        {"name": data["name"]},
-        {
+        among=Study.objects.filter(project=default_project()),
+        lookup={"name": data["name"]},
+        values={
             "description": data.get("description", ""),
             "tests": data["tests"],
             "strategies": data.get("strategies", []),

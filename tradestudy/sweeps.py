@@ -20,6 +20,7 @@ from django.db.models import Count, Max, Min, Q
 from django.utils import timezone
 
 import simcore
+from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
 from simcore.sweep import SENSES, expand, load_sweep, pareto_front, sweep_axis
 from tradestudy import jobs
@@ -325,7 +326,7 @@ def load_sweep_file(path: str | Path) -> tuple[Sweep, bool]:
     must be a loaded architecture (matched by the spec's name). (row, written)."""
     definition = load_sweep(path)
     name = definition.document.get("name")
-    architecture = Architecture.objects.filter(name=name).first()
+    architecture = Architecture.objects.filter(project=default_project(), name=name).first()
     if architecture is None:
         raise simcore.SimcoreInputError(f"{path}: no architecture named {name!r} is loaded")
     raw = json.loads(Path(path).read_text(encoding="utf-8"))

@@ -102,6 +102,18 @@ class ScopedModelSerializer(serializers.ModelSerializer):
         return check_project(self, attrs, self.Meta.model)
 
 
+def project_field() -> ScopedPrimaryKeyRelatedField:
+    """The ``project`` of a model serializer whose rows hold one (chosen by check_project when
+    it is left out), declared where a name or an identifier is unique in the project: with
+    ``Meta.validators = []``, as the unique-together validator DRF would make wants the project
+    before it is chosen; the model's clean() checks the name once it is."""
+    return ScopedPrimaryKeyRelatedField(
+        queryset=Project.objects.all(),
+        required=False,
+        help_text="the project (default: your only project with the editor role)",
+    )
+
+
 class BuiltOnceFieldsMixin:
     """For a read-only ModelSerializer on a hot path: the fields it builds from the model (the
     introspection is half of what serialising a run costs) are built once per class and copied

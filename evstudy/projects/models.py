@@ -16,6 +16,7 @@ Superusers act as owners of every project.
 from __future__ import annotations
 
 from django.conf import settings
+from django.core.exceptions import ValidationError
 from django.db import models
 
 DEFAULT_PROJECT_NAME = "Default project"
@@ -81,6 +82,19 @@ def default_project() -> Project:
 
 def default_project_id() -> int:
     return default_project().pk
+
+
+def unique_in_project(instance: models.Model, field: str) -> None:
+    """ValidationError on ``field`` when another row of the instance's project holds the same
+    value (names and identifiers are the project's own: another project may use them)."""
+    value = getattr(instance, field)
+    if not value or instance.project_id is None:
+        return
+    model = type(instance)
+    clash = model._default_manager.filter(project_id=instance.project_id, **{field: value})
+    if clash.exclude(pk=instance.pk).exists():
+        label = model._meta.verbose_name[:1].upper() + model._meta.verbose_name[1:]
+        raise ValidationError({field: f"{label} with this {field} already exists in the project."})
 
 
 def project_field(*, shared: bool = False) -> models.ForeignKey:

@@ -11,8 +11,8 @@ from evstudy.api.serializers import (
     ScopedModelSerializer,
     ScopedPrimaryKeyRelatedField,
     project_choice_field,
+    project_field,
 )
-from evstudy.projects.models import Project
 from requirements_db.models import (
     ChangeRecord,
     Requirement,
@@ -25,37 +25,7 @@ from requirements_db.services import TestLogError, _log_value, staleness
 from tradestudy.models import Run, ValidationRun
 
 
-class IdentifierInProjectMixin:
-    """An identifier is unique within its project (another project may use it): checked once
-    the project is known (ScopedModelSerializer's project rules), and named on ``identifier``.
-    The serializer declares ``project`` and no unique-together validator, which would want the
-    project before it is chosen."""
-
-    def validate(self, attrs):
-        attrs = super().validate(attrs)
-        instance = self.instance
-        identifier = attrs.get("identifier", getattr(instance, "identifier", None))
-        project = attrs.get("project", getattr(instance, "project", None))
-        model = self.Meta.model
-        clash = model.objects.filter(project=project, identifier=identifier)
-        if instance is not None:
-            clash = clash.exclude(pk=instance.pk)
-        if clash.exists():
-            raise serializers.ValidationError(
-                {"identifier": [f"{identifier!r} is used by another row of this project"]}
-            )
-        return attrs
-
-
-def project_field() -> ScopedPrimaryKeyRelatedField:
-    return ScopedPrimaryKeyRelatedField(
-        queryset=Project.objects.all(),
-        required=False,
-        help_text="the project (default: your only project with the editor role)",
-    )
-
-
-class RequirementSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
+class RequirementSerializer(ModelCleanSerializer):
     status = serializers.SerializerMethodField(help_text="verified, failed, not_verified, stale")
     test_cases = ScopedPrimaryKeyRelatedField(many=True, read_only=True)
     project = project_field()
@@ -64,7 +34,7 @@ class RequirementSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
     class Meta:
         model = Requirement
         fields = "__all__"
-        validators = []  # IdentifierInProjectMixin
+        validators = []  # see project_field()
 
     @extend_schema_field(
         serializers.ChoiceField(choices=["verified", "failed", "not_verified", "stale"])
@@ -86,13 +56,13 @@ class RequirementSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
         }
 
 
-class TestLegSerializer(IdentifierInProjectMixin, ModelCleanSerializer):
+class TestLegSerializer(ModelCleanSerializer):
     project = project_field()
 
     class Meta:
         model = TestLeg
         fields = "__all__"
-        validators = []  # IdentifierInProjectMixin
+        validators = []  # see project_field()
 
 
 class TestCaseSerializer(ModelCleanSerializer):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from django.core.exceptions import ValidationError
 from django.db import models
 
-from evstudy.projects.models import project_field
+from evstudy.projects.models import project_field, unique_in_project
 from requirements_db.choices import (
     METRICS,
     Category,
@@ -95,6 +95,7 @@ class Requirement(MeasurableMixin):
 
     def clean(self) -> None:
         super().clean()
+        unique_in_project(self, "identifier")
         self.clean_measurable()
         ancestor, seen = self.parent, set()
         while ancestor is not None:
@@ -133,6 +134,10 @@ class TestLeg(models.Model):
 
     def __str__(self) -> str:
         return f"{self.identifier} {self.name}"
+
+    def clean(self) -> None:
+        super().clean()
+        unique_in_project(self, "identifier")
 
 
 class TestCase(MeasurableMixin):

@@ -43,6 +43,8 @@ def test_it_writes_nothing_when_the_name_is_taken(spec_document):
     spec_document["body"]["mass_kg"] = 3000
     with pytest.raises(ValidationError) as caught:
         architecture_from_spec(spec_document)
-    assert caught.value.message_dict == {"name": ["Architecture with this Name already exists."]}
+    assert caught.value.message_dict == {
+        "name": ["Architecture with this name already exists in the project."]
+    }
     # The new body was rolled back with the architecture.
     assert VehicleBody.objects.count() == 1

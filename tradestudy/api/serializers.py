@@ -12,6 +12,7 @@ from evstudy.api.serializers import (
     ScopedModelSerializer,
     ScopedPrimaryKeyRelatedField,
     project_choice_field,
+    project_field,
 )
 from simcore.spec import STRATEGIES
 from tradestudy.choices import CYCLE_TEST, RUN_TEST_CHOICES, RunStatus, SimTest
@@ -367,11 +368,6 @@ class StudyCreateSerializer(serializers.Serializer):
         help_text="e.g. [true, false]; empty: each spec's own",
     )
 
-    def validate_name(self, value):
-        if Study.objects.filter(name=value).exists():
-            raise serializers.ValidationError("a study with this name already exists")
-        return value
-
     def validate(self, attrs):
         count = (
             len(set(attrs["architectures"]))
@@ -458,9 +454,12 @@ class StudyDetailSerializer(StudySerializer):
 
 
 class RiskMatrixSerializer(ModelCleanSerializer):
+    project = project_field()
+
     class Meta:
         model = RiskMatrix
         fields = "__all__"
+        validators = []  # see project_field()
 
 
 class RiskCaseSerializer(ModelCleanSerializer):
@@ -478,9 +477,12 @@ class RiskRatingSerializer(ModelCleanSerializer):
 
 
 class TradeOffMatrixSerializer(ModelCleanSerializer):
+    project = project_field()
+
     class Meta:
         model = TradeOffMatrix
         fields = "__all__"
+        validators = []  # see project_field()
 
 
 class TradeOffCriterionSerializer(ModelCleanSerializer):

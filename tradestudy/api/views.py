@@ -175,11 +175,14 @@ class ArchitectureViewSet(
         if not isinstance(document, dict):
             raise ValidationError({"non_field_errors": ["must be a vehicle-spec/1 JSON object"]})
         name = document.get("name")
-        clash = Architecture.objects.filter(name=name)
+        in_project = project if architecture is None else architecture.project_id
+        clash = Architecture.objects.filter(project_id=in_project, name=name)
         if architecture is not None:
             clash = clash.exclude(pk=architecture.pk)
         if isinstance(name, str) and clash.exists():
-            raise ValidationError({"name": ["an architecture with this name already exists"]})
+            raise ValidationError(
+                {"name": ["an architecture with this name exists in the project"]}
+            )
         try:
             return architecture_from_spec(
                 copy.deepcopy(document), architecture=architecture, project=project
@@ -503,9 +506,12 @@ class StudyViewSet(
             errors = access.check_same_project(project, {"architectures": data["architectures"]})
             if errors:
                 raise ValidationError(errors)
+            name = data.get("name") or f"API study {uuid.uuid4().hex[:8]}"
+            if Study.objects.filter(project_id=project, name=name).exists():
+                raise ValidationError({"name": ["a study with this name exists in the project"]})
             study = Study(
                 project_id=project,
-                name=data.get("name") or f"API study {uuid.uuid4().hex[:8]}",
+                name=name,
                 description=data["description"],
                 tests=list(dict.fromkeys(data["tests"])),
                 strategies=list(dict.fromkeys(data["strategies"])),

@@ -8,7 +8,7 @@ from typing import Any
 from django.core.exceptions import ValidationError
 from django.db import models
 
-from evstudy.projects.models import project_field
+from evstudy.projects.models import project_field, unique_in_project
 from simcore.errors import SpecError
 from simcore.spec import SCHEMA, SCHEMA_ID, parse_spec
 from tradestudy.choices import Axle, DriveUnitOrder
@@ -24,7 +24,7 @@ class Architecture(models.Model):
     controller or environment means the document leaves them to simcore's defaults.
     """
 
-    name = models.CharField(max_length=200, unique=True, help_text="the spec's name")
+    name = models.CharField(max_length=200, help_text="the spec's name; unique in the project")
     body = models.ForeignKey(VehicleBody, on_delete=models.PROTECT, related_name="architectures")
     battery = models.ForeignKey(
         Battery,
@@ -81,12 +81,15 @@ class Architecture(models.Model):
     class Meta:
         ordering = ["name"]
         constraints = [
+            models.UniqueConstraint(
+                fields=["project", "name"], name="architecture_name_per_project"
+            ),
             models.CheckConstraint(
                 condition=models.Q(front_drive_unit__isnull=False)
                 | models.Q(rear_drive_unit__isnull=False),
                 name="architecture_has_a_drive_unit",
                 violation_error_message="An architecture needs a front or a rear drive unit.",
-            )
+            ),
         ]
 
     def __str__(self) -> str:
@@ -141,6 +144,7 @@ class Architecture(models.Model):
 
     def clean(self) -> None:
         super().clean()
+        unique_in_project(self, "name")
         if self.front_drive_unit_id is None and self.rear_drive_unit_id is None:
             raise ValidationError(
                 {"front_drive_unit": "an architecture needs a front or a rear drive unit (or both)"}

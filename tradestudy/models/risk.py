@@ -6,7 +6,7 @@ from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
-from evstudy.projects.models import project_field
+from evstudy.projects.models import project_field, unique_in_project
 from tradestudy.choices import CriterionKind, Direction, Normalisation, RiskCategory
 
 from .architecture import Architecture
@@ -17,7 +17,7 @@ RATING_VALIDATORS = [MinValueValidator(1), MaxValueValidator(10)]
 class RiskMatrix(models.Model):
     """One risk assessment: the candidate architectures and the risk cases they are rated on."""
 
-    name = models.CharField(max_length=200, unique=True)
+    name = models.CharField(max_length=200, help_text="unique in the project")
     description = models.TextField(blank=True)
     architectures = models.ManyToManyField(Architecture, related_name="risk_matrices")
     created_at = models.DateTimeField(auto_now_add=True)
@@ -29,9 +29,16 @@ class RiskMatrix(models.Model):
     class Meta:
         ordering = ["name"]
         verbose_name_plural = "risk matrices"
+        constraints = [
+            models.UniqueConstraint(fields=["project", "name"], name="risk_matrix_name_per_project")
+        ]
 
     def __str__(self) -> str:
         return self.name
+
+    def clean(self) -> None:
+        super().clean()
+        unique_in_project(self, "name")
 
 
 class RiskCase(models.Model):
@@ -97,7 +104,7 @@ class RiskRating(models.Model):
 class TradeOffMatrix(models.Model):
     """Weighted criteria, each normalised over the candidates, summed to one total each."""
 
-    name = models.CharField(max_length=200, unique=True)
+    name = models.CharField(max_length=200, help_text="unique in the project")
     description = models.TextField(blank=True)
     architectures = models.ManyToManyField(Architecture, related_name="trade_off_matrices")
     risk_matrix = models.ForeignKey(
@@ -119,9 +126,18 @@ class TradeOffMatrix(models.Model):
     class Meta:
         ordering = ["name"]
         verbose_name_plural = "trade-off matrices"
+        constraints = [
+            models.UniqueConstraint(
+                fields=["project", "name"], name="trade_off_matrix_name_per_project"
+            )
+        ]
 
     def __str__(self) -> str:
         return self.name
+
+    def clean(self) -> None:
+        super().clean()
+        unique_in_project(self, "name")
 
 
 class TradeOffCriterion(models.Model):

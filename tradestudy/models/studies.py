@@ -17,7 +17,7 @@ from django.core.exceptions import ValidationError
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
-from evstudy.projects.models import project_field
+from evstudy.projects.models import project_field, unique_in_project
 from simcore.spec import STRATEGIES
 from tradestudy.choices import (
     CYCLE_TEST,
@@ -40,7 +40,7 @@ class Study(models.Model):
     """
 
     uuid = models.UUIDField(default=uuid.uuid4, unique=True, editable=False)
-    name = models.CharField(max_length=200, unique=True)
+    name = models.CharField(max_length=200, help_text="unique in the project")
     description = models.TextField(blank=True)
     architectures = models.ManyToManyField(Architecture, related_name="studies")
     tests = models.JSONField(default=list, blank=True, help_text='test names, e.g. ["udds"]')
@@ -70,10 +70,11 @@ class Study(models.Model):
         ordering = ["-created_at", "name"]
         verbose_name_plural = "studies"
         constraints = [
+            models.UniqueConstraint(fields=["project", "name"], name="study_name_per_project"),
             models.CheckConstraint(
                 condition=models.Q(progress__gte=0, progress__lte=100),
                 name="study_progress_0_100",
-            )
+            ),
         ]
 
     def __str__(self) -> str:
@@ -81,6 +82,7 @@ class Study(models.Model):
 
     def clean(self) -> None:
         super().clean()
+        unique_in_project(self, "name")
         tests = self.tests if isinstance(self.tests, list) else None
         if tests is None or any(t not in SimTest.values for t in tests):
             raise ValidationError({"tests": f"must be a list of {', '.join(SimTest.values)}"})

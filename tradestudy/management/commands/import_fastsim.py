@@ -7,7 +7,7 @@ from pathlib import Path
 from django.core.exceptions import ValidationError
 from django.core.management.base import BaseCommand, CommandError
 
-from evstudy.projects.models import Project
+from evstudy.projects.models import Project, default_project
 from simcore.errors import SimcoreInputError
 from simcore.fastsim_import import load_fastsim_yaml
 from tradestudy.models import Architecture
@@ -34,7 +34,9 @@ class Command(BaseCommand):
             raise CommandError(f"{file}: {exc}") from None
         if name:
             document["name"] = name
-        if Architecture.objects.filter(name=document["name"]).exists():
+        if Architecture.objects.filter(
+            project=target or default_project(), name=document["name"]
+        ).exists():
             raise CommandError(
                 f"an architecture named {document['name']!r} exists already (give --name)"
             )

@@ -9,6 +9,8 @@ newest verdict is still current is not run again, so a second call only runs wha
 
 from django.core.management.base import BaseCommand, CommandError
 
+from evstudy.projects.models import default_project
+from requirements_db.models import TestCase
 from requirements_db.services import verify_scenarios, verify_with_reference_runs
 from tradestudy.models import RiskMatrix, Study
 from tradestudy.services import risk_summary, run_study_inline
@@ -32,7 +34,7 @@ class Command(BaseCommand):
             raise CommandError("simcore does not provide run_test(spec, test, ...) yet")
         names = studies or list(REFERENCE_STUDIES)
         for name in names:
-            study = Study.objects.filter(name=name).first()
+            study = Study.objects.filter(project=default_project(), name=name).first()
             if study is None:
                 raise CommandError(f"no study named {name!r}; run load_reference_data first")
             ran, failed, reused = run_study_inline(study, force=force)
@@ -42,14 +44,17 @@ class Command(BaseCommand):
                     self.stderr.write(f"  {run.architecture} / {run.test}: {run.error}")
         if studies:
             return  # a chosen study only; the scenarios belong to the full reference run
-        made = verify_scenarios(only_outdated=not force)
+        made = verify_scenarios(
+            only_outdated=not force,
+            test_cases=TestCase.objects.filter(leg__project=default_project()),
+        )
         failed = [v for v in made if v.verdict == "failed"]
         self.stdout.write(f"PSC scenarios: {len(made)} run, {len(failed)} failed")
         for verification in failed:
             self.stderr.write(f"  {verification.test_case.identifier}: {verification.scenario}")
         # The simulated test cases are judged on the architecture the risk matrix prefers: the
         # one the team would build.
-        matrix = RiskMatrix.objects.order_by("id").first()
+        matrix = RiskMatrix.objects.filter(project=default_project()).order_by("id").first()
         preferred = risk_summary(matrix).preferred if matrix is not None else None
         if preferred is not None:
             judged = verify_with_reference_runs(preferred, only_outdated=not force)

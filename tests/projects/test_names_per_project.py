@@ -1,8 +1,10 @@
-"""Requirement, test-leg and test-case identifiers are unique within a project: two projects
-hold the same requirement set side by side, each with its own rows."""
+"""Names and identifiers are the project's own: two projects hold the same requirement set,
+architectures, studies and matrices of the same names side by side, each with its own rows; a
+name twice in one project is refused naming the field."""
 
 from __future__ import annotations
 
+import uuid
 from pathlib import Path
 
 import pytest
@@ -83,3 +85,73 @@ def test_an_identifier_is_refused_twice_in_a_project_and_allowed_in_another(two_
     in_q = api.post("/api/v1/test-cases/", {**case, "leg": leg.json()["id"]}, format="json")
     assert in_q.status_code == 201, in_q.content
     assert TestCase.objects.filter(identifier="TC-PERF-001").count() == 2
+
+
+def test_names_are_unique_within_a_project_only(two_projects, no_dispatch):
+    from tests.jobs.conftest import vehicle_document
+    from tradestudy.models import Architecture, RiskMatrix, Study
+
+    p, q, api = two_projects
+    document = vehicle_document()
+    made = {}
+    for project in (p, q):
+        response = api.post(f"/api/v1/architectures/?project={project.pk}", document, format="json")
+        assert response.status_code == 201, response.content
+        made[project] = response.json()["id"]
+    again = api.post(f"/api/v1/architectures/?project={q.pk}", document, format="json")
+    assert again.status_code == 400 and "name" in again.json(), again.json()
+    assert Architecture.objects.filter(name=document["name"]).count() == 2
+    for project in (p, q):
+        study = api.post(
+            "/api/v1/studies/",
+            {"name": "Baseline", "architectures": [made[project]], "tests": ["udds"]},
+            format="json",
+        )
+        assert study.status_code == 202, study.content
+        matrix = api.post(
+            "/api/v1/risk-matrices/",
+            {"name": "Baseline", "project": project.pk, "architectures": [made[project]]},
+            format="json",
+        )
+        assert matrix.status_code == 201, matrix.content
+    assert Study.objects.filter(name="Baseline").count() == 2
+    assert RiskMatrix.objects.filter(name="Baseline").count() == 2
+    twice = api.post(
+        "/api/v1/studies/",
+        {"name": "Baseline", "architectures": [made[q]], "tests": ["udds"]},
+        format="json",
+    )
+    assert twice.status_code == 400 and "name" in twice.json()
+    twice = api.post(
+        "/api/v1/risk-matrices/",
+        {"name": "Baseline", "project": q.pk, "architectures": [made[q]]},
+        format="json",
+    )
+    assert twice.status_code == 400 and "name" in twice.json()
+
+
+def test_the_reference_data_reloads_beside_another_projects_namesakes(settings):
+    from evstudy.projects.models import Project
+    from tradestudy.models import Architecture, RiskMatrix, Study
+    from tradestudy.reference_data import load_reference_data
+
+    fixtures = Path(settings.BASE_DIR) / "fixtures"
+    load_reference_data(fixtures)
+    q = Project.objects.create(name="Copy")
+    originals = {
+        Architecture: list(Architecture.objects.all()),
+        RiskMatrix: list(RiskMatrix.objects.all()),
+        Study: list(Study.objects.all()),
+    }
+    for model, rows in originals.items():
+        for row in rows:  # the same names in Q
+            copy = model.objects.get(pk=row.pk)
+            copy.pk = copy.id = None
+            copy.project = q
+            if model is Study:
+                copy.uuid = uuid.uuid4()
+            copy.save()
+    load_reference_data(fixtures)  # again: matches the default project's rows only
+    for model, rows in originals.items():
+        assert model.objects.filter(project=default_project()).count() == len(rows)
+        assert model.objects.filter(project=q).count() == len(rows)
