@@ -33,6 +33,7 @@ from __future__ import annotations
 import copy
 import datetime as dt
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -152,6 +153,7 @@ class _Model:
         self.strategy = strategy
         self.regen = regen
         self.simulations = 0
+        self.evaluations = 0
         # normalisation of each log signal: its sigma, or its RMS (fixed, from the data)
         self.scales = []
         for t in targets:
@@ -173,6 +175,7 @@ class _Model:
 
     def evaluate(self, x: np.ndarray) -> list[dict]:
         """Per target: the normalised residuals and what was simulated."""
+        self.evaluations += 1
         doc = self.document_at(x)
         try:
             parse_spec(doc)
@@ -320,6 +323,7 @@ def calibrate(
     max_nfev: int = DEFAULT_MAX_NFEV,
     diff_step: float = DEFAULT_DIFF_STEP,
     date: dt.date | None = None,
+    on_progress: Callable[[int], None] | None = None,
 ) -> CalibrationResult:
     """Fit ``parameters`` of ``document`` to ``targets`` with bounded least squares.
 
@@ -345,6 +349,10 @@ def calibrate(
         Relative step of the forward-difference Jacobian.
     date : datetime.date, optional
         Date recorded in the notes (default today).
+    on_progress : callable, optional
+        Called with a percentage (1-99, never decreasing, each value once) as the fit uses up
+        its budget of ``max_nfev`` evaluations, each with its ``len(parameters)`` Jacobian
+        evaluations. A fit that converges early jumps from its last value to done.
 
     Returns
     -------
@@ -391,8 +399,20 @@ def calibrate(
     if n < p:
         raise SimcoreInputError(f"targets: {n} residuals cannot fit {p} parameters")
 
+    budget = (len(paths) + 1) * max_nfev + 2  # + the report's before and after evaluations
+    shown = [0]
+
+    def residuals(z: np.ndarray) -> np.ndarray:
+        out = model.residuals(z * scale)
+        if on_progress is not None:
+            percent = min(99, max(1, int(100 * model.evaluations / budget)))
+            if percent > shown[0]:
+                shown[0] = percent
+                on_progress(percent)
+        return out
+
     fit = least_squares(
-        lambda z: model.residuals(z * scale),
+        residuals,
         z_start,
         bounds=(lo / scale, hi / scale),
         method="trf",

@@ -360,6 +360,7 @@ def execute_calibration(claim: jobs.Claim) -> bool:
             regen=job.regen,
             max_nfev=job.max_nfev,
             date=timezone.localdate(),
+            on_progress=lambda percent: jobs.report_progress(claim, percent, CalibrationJob),
         )
     except Exception as exc:
         return finish(CalibrationJob, claim, error=_error_text(exc))

@@ -68,7 +68,19 @@ def test_it_recovers_the_auxiliary_load_and_saves_a_new_version(
     assert rows[0] == "parameter,initial,fitted,sigma,at_bound" and rows[1].startswith(AUX)
 
 
-def test_it_fits_a_measured_cycle_result(api, architecture, runner):
+def test_it_fits_a_measured_cycle_result(api, architecture, runner, monkeypatch):
+    from tradestudy import jobs
+    from tradestudy.models import CalibrationJob
+
+    reported: list[int] = []  # what the job's row was told, on the way (the real call is kept)
+    real = jobs.report_progress
+
+    def recording(claim, percent, model=jobs.Run):
+        if model is CalibrationJob:
+            reported.append(percent)
+        real(claim, percent, model)
+
+    monkeypatch.setattr(jobs, "report_progress", recording)
     truth = with_values(architecture.to_spec(), {"body.drag_coefficient": 0.30})
     from simcore import run_test
     from simcore.spec import parse_spec
@@ -92,6 +104,9 @@ def test_it_fits_a_measured_cycle_result(api, architecture, runner):
     target = shown["results"]["targets"][0]
     assert target["simulated_after"] == pytest.approx(measured, rel=1e-4)
     assert Architecture.objects.get(name="drag fitted").derived_from == architecture
+    # the fit showed its progress while it ran, then finished at 100
+    assert reported and reported == sorted(set(reported)) and reported[-1] <= 99
+    assert shown["progress"] == 100
 
 
 @pytest.mark.parametrize(

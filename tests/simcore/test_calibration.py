@@ -149,3 +149,17 @@ def test_a_bad_parameter_is_named(stock, truth, parameters, words):
     log = synthesise_log(truth, builtin_cycle("hwfet"))
     with pytest.raises(SimcoreInputError, match=words.replace("[", r"\[").replace("]", r"\]")):
         calibrate(stock, parameters, [LogTarget(log)])
+
+
+def test_it_reports_its_progress_once_per_percent_never_going_back(stock, truth):
+    spec = parse_spec(truth)
+    metric = "energy_kwh_per_100mi"
+    measured = [
+        {"test": c, "metric": metric, "value": run_test(spec, c)[metric]} for c in ("udds", "hwfet")
+    ]
+    seen: list[int] = []
+    calibrate(stock, list(TRUE), measured, max_nfev=3, on_progress=seen.append)
+    assert seen, "no progress reported"
+    assert seen == sorted(set(seen)) and seen[0] >= 1 and seen[-1] <= 99
+    # three evaluations of budget, each with its Jacobian (2 parameters): about a third each
+    assert len(seen) >= 3
