@@ -23,6 +23,7 @@ from requirements_db.history import acting_as
 from requirements_db.services import verify_with_validation
 from simcore.errors import SpecError
 from simcore.logdata import LOG_SIGNALS
+from simcore.units import MPS_TO_MPH
 from tradestudy import analysis, sweeps
 from tradestudy.analysis_forms import (
     AttachValidationForm,
@@ -37,7 +38,6 @@ from tradestudy.forms import ArchitectureForm
 from tradestudy.models import Architecture, CalibrationJob, RunSeries, Sweep, ValidationRun
 from tradestudy.services import architecture_from_spec
 
-MPS_TO_MPH = 1 / 0.44704
 MAX_CHART_POINTS = 4000
 SIGNAL_TITLES = {
     "motor_torque_front_nm": "Front motor torque",

@@ -18,6 +18,7 @@ from tradestudy.analysis_forms import (
     regen_value,
 )
 from tradestudy.models import Architecture, DriveCycle
+from tradestudy.services import cycle_values
 
 
 class CycleUploadForm(ProjectChoiceMixin, forms.Form):
@@ -54,14 +55,11 @@ class CycleUploadForm(ProjectChoiceMixin, forms.Form):
         return cleaned
 
     def save(self) -> DriveCycle:
-        grade = self.cycle.grade.tolist()
         row = DriveCycle(
             name=self.cleaned_data["name"],
             description=self.cleaned_data["description"],
             project=self.cleaned_data["project"],
-            time_s=self.cycle.time_s.tolist(),
-            speed_mps=self.cycle.speed_mps.tolist(),
-            grade=grade if any(g != 0 for g in grade) else None,
+            **cycle_values(self.cycle),
         )
         row.full_clean()
         row.save()

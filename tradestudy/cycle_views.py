@@ -10,12 +10,11 @@ from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
+from simcore.units import MPS_TO_MPH
 from tradestudy import jobs
 from tradestudy.choices import CYCLE_TEST
 from tradestudy.cycle_forms import CycleRunForm, CycleUploadForm
 from tradestudy.models import DriveCycle, Run
-
-MPS_TO_MPH = 1 / 0.44704
 
 
 def _visible(request):

@@ -18,7 +18,7 @@ from django.db.models import Q
 
 from evstudy.projects.models import Project, default_project
 from evstudy.sync import sync_row
-from simcore.cycles import BUILTIN_CYCLES, load_cycle_csv
+from simcore.cycles import BUILTIN_CYCLES, Cycle, load_cycle_csv
 from simcore.spec import parse_spec
 from tradestudy import risk
 from tradestudy.choices import Axle, CriterionKind, CycleSource, DriveUnitOrder, RunStatus
@@ -173,7 +173,11 @@ CYCLE_NAMES = {filename: name for name, filename in BUILTIN_CYCLES.items()}
 
 def cycle_values_from_csv(path: str | Path) -> dict[str, Any]:
     """Time, speed and grade series of a cycle CSV, read by simcore (CycleError names the line)."""
-    cycle = load_cycle_csv(path)
+    return cycle_values(load_cycle_csv(path))
+
+
+def cycle_values(cycle: Cycle) -> dict[str, Any]:
+    """A DriveCycle's time, speed and grade series from a simcore cycle."""
     grade = cycle.grade.tolist()
     return {
         "time_s": cycle.time_s.tolist(),

@@ -23,10 +23,10 @@ class ProjectRole(permissions.BasePermission):
             access.require_object(user, obj, access.READ)
             if user.is_superuser or access.may_delete_own(user, obj):
                 return True
-            project = access.describe(access.project_id_of(obj))
+            project_id = access.project_id_of(obj)
             raise exceptions.PermissionDenied(
-                f"deleting it needs the owner role in {project}, or to be its creator "
-                f"with the editor role (you: {access.role_in(user, access.project_id_of(obj))})"
+                f"deleting it needs the owner role in {access.describe(project_id)}, or to be "
+                f"its creator with the editor role (you: {access.role_in(user, project_id)})"
             )
         access.require_object(user, obj, getattr(view, "write_role", access.WRITE))
         return True

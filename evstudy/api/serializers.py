@@ -72,9 +72,13 @@ def check_project(serializer, attrs: dict, model: type) -> dict:
             access.require(user, None, access.WRITE)  # the shared library: superusers only
             project_id = None
         else:
-            values = [v for v in related.values() for v in (v if isinstance(v, list) else [v])]
+            objects = [
+                obj
+                for value in related.values()
+                for obj in (value if isinstance(value, list) else [value])
+            ]
             try:
-                project_id = access.target_project(user, asked, related=values)
+                project_id = access.target_project(user, asked, related=objects)
             except access.ProjectChoiceError as exc:
                 raise serializers.ValidationError({"project": [str(exc)]}) from None
             attrs["project"] = Project.objects.get(pk=project_id)

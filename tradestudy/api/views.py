@@ -41,7 +41,12 @@ from tradestudy.models import (
     TradeOffScore,
     VehicleBody,
 )
-from tradestudy.services import architecture_from_spec, risk_summary, trade_off_summary
+from tradestudy.services import (
+    architecture_from_spec,
+    cycle_values,
+    risk_summary,
+    trade_off_summary,
+)
 
 from . import serializers as s
 
@@ -132,13 +137,10 @@ class DriveCycleViewSet(viewsets.ModelViewSet):
             cycle = parse_cycle_csv(text, name=upload.validated_data["name"])
         except CycleError as exc:
             raise ValidationError({"file": [str(exc)]}) from None
-        grade = cycle.grade.tolist()
         data = {
             "name": upload.validated_data["name"],
             "description": upload.validated_data["description"],
-            "time_s": cycle.time_s.tolist(),
-            "speed_mps": cycle.speed_mps.tolist(),
-            "grade": grade if any(g != 0 for g in grade) else None,
+            **cycle_values(cycle),
         }
         if upload.validated_data["project"] is not None:
             data["project"] = upload.validated_data["project"].pk
