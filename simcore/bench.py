@@ -32,7 +32,8 @@ from pathlib import Path
 from . import optimal
 from .cycles import builtin_cycle
 from .procedures import PERFORMANCE_TESTS, energy_cycle, run_test
-from .spec import STRATEGIES, load_spec
+from .spec import load_spec
+from .strategies import STRATEGIES, global_optimum
 from .vehicle import Vehicle
 
 VEHICLES_DIR = Path(__file__).resolve().parent.parent / "fixtures" / "vehicles"
@@ -84,7 +85,7 @@ def reference_study(vehicle_files=None, strategies=STRATEGIES) -> float:
     """Wall time (s) of one pass of the reference study, caches emptied first."""
     files = vehicle_files or sorted(VEHICLES_DIR.glob("*.json"))
     optimal._CACHE.clear()
-    optimal._GO_SOLVERS.clear()
+    global_optimum._GO_SOLVERS.clear()
     started = time.perf_counter()
     for path in files:
         spec = load_spec(path)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from .driveunit import IDLE_TORQUE_NM
-from .simulate import ACTIVE_LIMITS, SimResult
+from .result import ACTIVE_LIMITS, SimResult
 from .units import J_PER_KWH, MILE_M
 
 MOVING_MPS = 0.1  # a unit "stands idle" only while the vehicle moves

@@ -52,7 +52,8 @@ from .logdata import LOG_SIGNALS, LoggedDrive
 from .parameters import CALIBRATION_PARAMETERS, get_value, resolve, with_values
 from .procedures import ALL, TESTS, run_test
 from .reporting import json_safe
-from .spec import STRATEGIES, VehicleSpec, parse_spec
+from .spec import VehicleSpec, parse_spec
+from .strategies import STRATEGIES
 from .validation import as_document, run_on_log
 
 DEFAULT_DIFF_STEP = 1e-5  # relative step of the forward differences (the model is smooth)

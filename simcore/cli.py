@@ -18,7 +18,8 @@ import sys
 from .cycles import load_cycle_csv
 from .errors import SimcoreInputError
 from .procedures import ALL, ENERGY_TESTS, TESTS, run_test
-from .spec import STRATEGIES, load_spec
+from .spec import load_spec
+from .strategies import STRATEGIES
 
 EXIT_BAD_INPUT = 2
 

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .result import SERIES, STEP_SERIES, SimResult
+
 BATTERY_ITERATIONS = 8
 BATTERY_TOLERANCE = 1e-14  # SoC change between fixed-point iterations
 ACCEL_TOLERANCE_MPS2 = 1e-9  # the step loop's own convergence tolerance
@@ -89,8 +91,6 @@ def _same_split_inputs(previous, total, hi_f, hi_r, steps) -> bool:
 def simulate_fast(vehicle, cycle, strategy, regen: bool):
     """The step loop's result computed over whole arrays, or None when a step is infeasible
     (or the strategy has no vectorised split) and the loop must run."""
-    from .simulate import SERIES, STEP_SERIES, SimResult
-
     split = getattr(strategy, "split_cycle", None)
     if split is None:
         return None

@@ -18,9 +18,9 @@ from pathlib import Path
 from typing import Any
 
 from .errors import SpecError
+from .split import STRATEGIES
 
 SCHEMA_ID = "vehicle-spec/1"
-STRATEGIES = ("FR", "TA", "UO", "PO", "POIR", "POTA", "GO")
 AXLES = ("front", "rear")
 
 

@@ -7,7 +7,7 @@ import pytest
 
 import simcore
 from simcore.cycles import builtin_cycle
-from simcore.simulate import SERIES, STEP_SERIES
+from simcore.result import SERIES, STEP_SERIES
 from tradestudy import jobs
 from tradestudy.api.views import flatten
 from tradestudy.models import RunSeries

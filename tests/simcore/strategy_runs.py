@@ -4,10 +4,10 @@ from functools import cache
 from pathlib import Path
 
 from simcore import builtin_cycle, load_spec
-from simcore.optimal import run_global_optimum
 from simcore.procedures import energy_figures
 from simcore.simulate import simulate
 from simcore.strategies import STRATEGIES, make_strategy
+from simcore.strategies.global_optimum import run_global_optimum
 from simcore.vehicle import Vehicle
 
 VEHICLES_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "vehicles"

@@ -40,7 +40,9 @@ def test_it_runs_all_tests_keyed_by_name():
     proc = _run("run", ARCH1, "--test", "all", "--json", "--strategy", "ta", "--no-regen")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
-    assert set(out) == {"ivm60", "50-70", "braking", "udds", "hwfet", "us06", "wltc3b", "range"}
+    assert set(out) == {
+        "ivm60", "0-100", "50-70", "braking", "udds", "hwfet", "us06", "wltc3b", "range"
+    }  # fmt: skip
     assert out["ivm60"]["ivm60_s"] > 0
     assert out["50-70"]["t50_70_s"] > 0
     assert out["braking"]["braking_distance_m"] > 0

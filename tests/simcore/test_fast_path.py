@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from simcore import builtin_cycle
-from simcore.simulate import SERIES, STEP_SERIES, simulate
+from simcore.result import SERIES, STEP_SERIES
+from simcore.simulate import simulate
 from simcore.strategies import make_strategy
 
 from .strategy_runs import VEHICLES_DIR, vehicle

@@ -61,7 +61,7 @@ def test_go_on_a_trace_the_fast_path_cannot_take():
     # a launch harder than the vehicle can follow: the pedal saturates, the step loop runs and
     # GO plans from the splits recorded along it
     from simcore.cycles import trace_from_points
-    from simcore.optimal import run_global_optimum
+    from simcore.strategies.global_optimum import run_global_optimum
 
     t = np.arange(0.0, 60.0, 1.0)
     trace = trace_from_points("launch", [(0.0, 0.0), (3.0, 30.0), (40.0, 30.0), (55.0, 0.0)], t)

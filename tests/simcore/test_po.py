@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from simcore.optimal import UnitModel, envelope_limits, solve_split, split_interval
-from simcore.strategies import PenalisedOptimal, StepContext
+from simcore.strategies import StepContext
+from simcore.strategies.penalised_optimal import PenalisedOptimal
 
 from .strategy_runs import run, vehicle
 

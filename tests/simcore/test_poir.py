@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from simcore.procedures import braking
-from simcore.strategies import ideal_front_braking_force_n, ideal_rear_braking_force_n
+from simcore.strategies.ideal_regen import ideal_front_braking_force_n, ideal_rear_braking_force_n
 from simcore.units import GRAVITY_MPS2
 
 from .strategy_runs import run, vehicle

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from simcore import builtin_cycle, parse_spec, simulate
 from simcore.breakdown import penalised_cost_j
 from simcore.cycles import Cycle
-from simcore.optimal import run_global_optimum
 from simcore.strategies import make_strategy
+from simcore.strategies.global_optimum import run_global_optimum
 from simcore.vehicle import Vehicle
 
 from .strategy_runs import vehicle
