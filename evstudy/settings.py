@@ -269,8 +269,8 @@ SPECTACULAR_SETTINGS = {
     ],
     "ENUM_NAME_OVERRIDES": {
         "RunStatusEnum": "tradestudy.choices.RunStatus",
-        "SimTestEnum": "tradestudy.choices.SimTest",
-        "StrategyEnum": "simcore.spec.STRATEGIES",
+        "SimTestEnum": "tradestudy.choices.TEST_CHOICES",
+        "StrategyEnum": "tradestudy.choices.STRATEGY_CHOICES",
         "VerificationStatusEnum": "requirements_db.choices.VerificationStatus",
     },
 }

@@ -3,6 +3,7 @@
 from django.db import models
 
 from simcore.logdata import LOG_SIGNALS
+from simcore.procedures import metric_keys
 
 
 class Category(models.TextChoices):
@@ -50,20 +51,9 @@ class ChangeAction(models.TextChoices):
     DELETED = "deleted", "Deleted"
 
 
-# The simcore result keys a measurable requirement or test case can name (README, "Command line").
-METRICS = (
-    "ivm60_s",
-    "t50_70_s",
-    "braking_distance_m",
-    "energy_kwh_per_100mi",
-    "mpge",
-    "distance_mi",
-    "range_mi",
-    "range_combined_mi",
-    "range_adjusted_mi",
-    "max_speed_error_mph",
-    "rms_speed_error_mph",
-)
+# The simcore result keys a measurable requirement or test case can name: the figures of
+# simcore's test procedures (simcore.procedures), and a model validation's.
+METRICS = metric_keys()
 # A model validation's figures (simcore.validation): the minima over the logged signals, and
 # per signal ``nccp.<signal>`` / ``correlation_coefficient.<signal>``.
 VALIDATION_SIGNALS = tuple(LOG_SIGNALS)

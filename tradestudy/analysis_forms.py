@@ -15,8 +15,7 @@ from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from simcore.logdata import LogDataError, parse_log_csv
 from simcore.parameters import CALIBRATION_PARAMETERS, SWEEP_PARAMETERS, resolve
 from simcore.sweep import SENSES
-from tradestudy.choices import SimTest
-from tradestudy.forms import STRATEGY_FORM_CHOICES
+from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
 from tradestudy.models import Architecture, Sweep
 
 MAX_UPLOAD_BYTES = 20 * 1024 * 1024
@@ -160,7 +159,7 @@ class SweepForm(ArchitectureJobForm):
     architecture = forms.ModelChoiceField(queryset=_architectures())
     parameter_1, start_1, stop_1, num_1, values_1 = _axis_fields(1, True).values()
     parameter_2, start_2, stop_2, num_2, values_2 = _axis_fields(2, False).values()
-    tests = forms.MultipleChoiceField(choices=SimTest.choices, widget=forms.CheckboxSelectMultiple)
+    tests = forms.MultipleChoiceField(choices=TEST_CHOICES, widget=forms.CheckboxSelectMultiple)
     strategy = forms.ChoiceField(choices=STRATEGY_OR_SPEC, required=False)
     regen = forms.ChoiceField(choices=REGEN_OR_SPEC, required=False, label="Regen")
     objective_1 = forms.CharField(
@@ -303,7 +302,7 @@ class CalibrationForm(ArchitectureJobForm):
 
 class MeasuredTargetForm(forms.Form):
     test = forms.ChoiceField(
-        choices=[("", "-")] + [c for c in SimTest.choices if c[0] != "all"], required=False
+        choices=[("", "-")] + [c for c in TEST_CHOICES if c[0] != "all"], required=False
     )
     metric = forms.CharField(required=False, max_length=100, help_text="e.g. mpge")
     value = forms.FloatField(required=False)

@@ -1,8 +1,10 @@
 """Choice sets of the tradestudy app, in one place so models, admin and API agree."""
 
+from django.core.exceptions import ValidationError
 from django.db import models
 
-from simcore.spec import STRATEGIES
+from simcore.procedures import ALL, CYCLE, PROCEDURES
+from simcore.strategies import STRATEGIES
 
 
 class Axle(models.TextChoices):
@@ -21,27 +23,39 @@ class CycleSource(models.TextChoices):
     UPLOAD = "upload", "Uploaded"
 
 
-class SimTest(models.TextChoices):
-    """The tests of the simcore command line (README, "Command line")."""
-
-    IVM60 = "ivm60", "IVM to 60 mph"
-    T50_70 = "50-70", "50-70 mph"
-    BRAKING = "braking", "60-0 mph braking"
-    UDDS = "udds", "UDDS"
-    HWFET = "hwfet", "HWFET"
-    US06 = "us06", "US06"
-    WLTC3B = "wltc3b", "WLTC class 3b"
-    RANGE = "range", "Range (UDDS + HWFET)"
-    ALL = "all", "All tests"
-
-
+# The tests and strategies are simcore's registries (simcore.procedures, simcore.strategies):
+# a new one needs no change here and no migration, as the columns validate names against them.
+TEST_CHOICES = [*PROCEDURES.choices(), (ALL, "All tests")]
 # A run may also simulate a drive cycle of the library (built-in or uploaded): simcore's test
 # "cycle", given the trace. Studies and sweeps take the shipped tests only.
-CYCLE_TEST = "cycle"
-RUN_TEST_CHOICES = [*SimTest.choices, (CYCLE_TEST, "A library drive cycle")]
+CYCLE_TEST = CYCLE
+RUN_TEST_CHOICES = [*TEST_CHOICES, (CYCLE_TEST, "A library drive cycle")]
+STRATEGY_CHOICES = STRATEGIES.choices()
+# a form's options: "PO: Penalised optimal"
+STRATEGY_FORM_CHOICES = [(name, f"{name}: {label}") for name, label in STRATEGY_CHOICES]
 
-# The strategy names are simcore's; labels are the names themselves.
-STRATEGY_CHOICES = [(name, name) for name in STRATEGIES]
+
+def test_names() -> tuple[str, ...]:
+    """The tests a study or sweep may name: every shipped test, and ``all``."""
+    return (*PROCEDURES.names(), ALL)
+
+
+def strategy_label(name: str) -> str:
+    """``PO: Penalised optimal`` for a strategy name; the name itself when it is unknown."""
+    entry = STRATEGIES.get(name)
+    return f"{name}: {entry.label}" if entry else name
+
+
+def validate_run_test(value: str) -> None:
+    """A run's test: a shipped test, ``all`` or ``cycle``."""
+    if value not in (*test_names(), CYCLE_TEST):
+        raise ValidationError(PROCEDURES.unknown(value))
+
+
+def validate_strategy(value: str) -> None:
+    """A strategy name of simcore's registry (blank means the spec's own)."""
+    if value and value not in STRATEGIES:
+        raise ValidationError(STRATEGIES.unknown(value))
 
 
 class RunStatus(models.TextChoices):

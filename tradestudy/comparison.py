@@ -16,37 +16,32 @@ from typing import Any
 import numpy as np
 from django.urls import reverse
 
+from simcore import procedures
 from simcore.optimal import build_uo_table, envelope_limits
+from simcore.procedures import PROCEDURES
 from simcore.spec import parse_spec
+from simcore.strategies import causal_strategies
 from simcore.units import MPH_TO_MPS, RPM_TO_RADPS
 from simcore.vehicle import Vehicle
 from tradestudy.choices import RunStatus
 from tradestudy.models import Architecture, Run
 
-ALL_TESTS = ("ivm60", "50-70", "braking", "udds", "hwfet", "us06", "wltc3b", "range")
-TRACE_CYCLES = ("udds", "hwfet", "us06", "wltc3b")
+# Every shipped test and its headline figures, from simcore's registry (simcore.procedures).
+ALL_TESTS = PROCEDURES.names()
+TRACE_CYCLES = procedures.names(procedures.ENERGY)
 STRATEGY_CYCLES = ("udds", "hwfet")
-# GO is an offline lower bound over a whole cycle, not a controller a team would compare
-# run by run here; it stays available through studies and the API.
-TABLE_STRATEGIES = ("FR", "TA", "UO", "PO", "POIR", "POTA")
+# Strategies a controller runs step by step; GO (non-causal) is an offline lower bound over a
+# whole cycle, not a controller a team would compare run by run here: it stays available
+# through studies and the API.
+TABLE_STRATEGIES = causal_strategies()
 PEDAL_SPEEDS_MPH = (0, 30, 60, 90)
 SERIES_NAMES = "speed_mps,reference_mps,soc,axle_torque_front_nm,axle_torque_rear_nm"
 
-# (label, test, result key, unit, decimals)
-FIGURES = (
-    ("IVM to 60 mph", "ivm60", "ivm60_s", "s", 2),
-    ("50-70 mph", "50-70", "t50_70_s", "s", 2),
-    ("60-0 mph braking", "braking", "braking_distance_m", "m", 1),
-    ("UDDS energy", "udds", "energy_kwh_per_100mi", "kWh/100 mi", 1),
-    ("UDDS", "udds", "mpge", "MPGe", 0),
-    ("HWFET energy", "hwfet", "energy_kwh_per_100mi", "kWh/100 mi", 1),
-    ("HWFET", "hwfet", "mpge", "MPGe", 0),
-    ("US06 energy", "us06", "energy_kwh_per_100mi", "kWh/100 mi", 1),
-    ("US06", "us06", "mpge", "MPGe", 0),
-    ("WLTC 3b energy", "wltc3b", "energy_kwh_per_100mi", "kWh/100 mi", 1),
-    ("WLTC 3b", "wltc3b", "mpge", "MPGe", 0),
-    ("Combined range", "range", "range_combined_mi", "mi", 0),
-    ("Adjusted range", "range", "range_adjusted_mi", "mi", 0),
+# (label, test, result key, unit, decimals) of every headline figure
+FIGURES = tuple(
+    (fig.label, proc.name, fig.key, fig.unit, fig.decimals)
+    for proc, fig in procedures.all_figures()
+    if fig.headline
 )
 
 

@@ -8,12 +8,11 @@ from django.forms.models import construct_instance
 
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from evstudy.projects.models import unique_in_project
-from simcore.spec import SCHEMA, STRATEGIES
-from tradestudy.choices import SimTest
+from simcore.spec import SCHEMA
+from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
 from tradestudy.comparison import TRACE_CYCLES
 from tradestudy.models import Architecture, Study
 
-STRATEGY_FORM_CHOICES = [(s, s) for s in STRATEGIES]
 REGEN_CHOICES = [("on", "regen on"), ("off", "regen off")]
 
 
@@ -60,7 +59,7 @@ class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
     )
     regen = forms.BooleanField(required=False, initial=True, label="Regenerative braking")
     tests = forms.MultipleChoiceField(
-        choices=SimTest.choices,
+        choices=TEST_CHOICES,
         required=False,
         widget=forms.CheckboxSelectMultiple,
         label="Run these tests now",
@@ -121,7 +120,7 @@ class StudyForm(ProjectChoiceMixin, forms.ModelForm):
         queryset=Architecture.objects.order_by("name").select_related("project"),
         widget=forms.CheckboxSelectMultiple,
     )
-    tests = forms.MultipleChoiceField(choices=SimTest.choices, widget=forms.CheckboxSelectMultiple)
+    tests = forms.MultipleChoiceField(choices=TEST_CHOICES, widget=forms.CheckboxSelectMultiple)
     strategies = forms.MultipleChoiceField(
         choices=STRATEGY_FORM_CHOICES,
         required=False,

@@ -368,15 +368,6 @@ def _series_of(result: Any) -> dict[str, Any]:
     return arrays
 
 
-def parts_of(test: str) -> tuple[str, ...]:
-    """The single tests a run is made of, in the order they are simulated."""
-    if test == procedures.ALL:
-        return (*procedures.PERFORMANCE_TESTS, *procedures.ENERGY_TESTS)
-    if test == "range":
-        return ("udds", "hwfet")
-    return (test,)
-
-
 def simulate(
     spec_document: dict,
     test: str,
@@ -392,7 +383,7 @@ def simulate(
     ``cycle``: the trace of test ``cycle`` (cycle_trace's form).
     """
     spec = parse_spec(spec_document)
-    parts = parts_of(test)
+    parts = procedures.parts_of(test)
     figures: dict[str, dict] = {}
     series: dict[str, dict[str, Any]] = {}
     for done, part in enumerate(parts, start=1):
@@ -412,17 +403,12 @@ def simulate(
             on_progress(min(99, 100 * done // len(parts)))
     if len(parts) == 1:
         return json_safe(figures[test]), series
-    udds, hwfet = figures["udds"], figures["hwfet"]
-    ranged = {
-        "test": "range",
-        "strategy": udds["strategy"],
-        "regen": udds["regen"],
-        **procedures.range_test(udds, hwfet),
-        "wall_time_s": udds["wall_time_s"] + hwfet["wall_time_s"],
-    }
-    if test == "range":
-        return json_safe(ranged), series
-    return json_safe({**figures, "range": ranged}), series
+    strategy, regen = figures[parts[0]]["strategy"], figures[parts[0]]["regen"]
+    if test != procedures.ALL:  # a composite (range): its parts' figures, combined
+        return json_safe(procedures.combined_of(test, figures, strategy, regen)), series
+    for comp in procedures.procedures(procedures.COMPOSITE):
+        figures[comp.name] = procedures.combined_of(comp.name, figures, strategy, regen)
+    return json_safe(figures), series
 
 
 def reconnect_if_dropped() -> None:

@@ -24,7 +24,7 @@ from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
 from simcore.sweep import SENSES, expand, load_sweep, pareto_front, sweep_axis
 from tradestudy import jobs
-from tradestudy.choices import RunStatus, SimTest
+from tradestudy.choices import RunStatus, test_names
 from tradestudy.models import Architecture, Run, Sweep
 
 # One request creates every run of a sweep; this bounds what one request may ask for.
@@ -106,8 +106,8 @@ def define_sweep(
         points = expand(document, axes)
     except simcore.SimcoreInputError as exc:
         raise ValidationError({"parameters": str(exc)}) from None
-    if not isinstance(tests, list) or not tests or any(t not in SimTest.values for t in tests):
-        raise ValidationError({"tests": f"must be a list of {', '.join(SimTest.values)}"})
+    if not isinstance(tests, list) or not tests or any(t not in test_names() for t in tests):
+        raise ValidationError({"tests": f"must be a list of {', '.join(test_names())}"})
     tests = list(dict.fromkeys(tests))
     if len(points) * len(tests) > MAX_SWEEP_RUNS:
         raise ValidationError(

@@ -21,8 +21,17 @@ from requirements_db.models import (
     TestLog,
     Verification,
 )
+from requirements_db.models.requirements import METRIC_CHOICES
 from requirements_db.services import TestLogError, _log_value, staleness
 from tradestudy.models import Run, ValidationRun
+
+
+def metric_field():
+    """A measurable item's metric: one of simcore's figure keys (an enum in the schema), or
+    blank."""
+    return serializers.ChoiceField(
+        choices=METRIC_CHOICES, allow_blank=True, required=False, help_text="a simcore result key"
+    )
 
 
 class RequirementSerializer(ModelCleanSerializer):
@@ -30,6 +39,7 @@ class RequirementSerializer(ModelCleanSerializer):
     test_cases = ScopedPrimaryKeyRelatedField(many=True, read_only=True)
     project = project_field()
     links = serializers.SerializerMethodField()
+    metric = metric_field()
 
     class Meta:
         model = Requirement
@@ -115,9 +125,7 @@ class VerificationSerializer(ScopedModelSerializer):
     )
     # Blank for scenario evidence; declared because a read-only model field loses allow_blank
     # and its schema would refuse "".
-    metric = serializers.ChoiceField(
-        choices=Verification._meta.get_field("metric").choices, allow_blank=True, read_only=True
-    )
+    metric = serializers.ChoiceField(choices=METRIC_CHOICES, allow_blank=True, read_only=True)
     comparator = serializers.ChoiceField(
         choices=Verification._meta.get_field("comparator").choices,
         allow_blank=True,

@@ -18,11 +18,17 @@ from requirements_db.choices import (
 METRIC_CHOICES = [(metric, metric) for metric in METRICS]
 
 
+def validate_metric(value: str) -> None:
+    """A simcore result key (the registry's figures, a validation's), or blank."""
+    if value and value not in METRICS:
+        raise ValidationError(f"unknown metric {value!r} (one of {', '.join(METRICS)})")
+
+
 class MeasurableMixin(models.Model):
     """metric comparator threshold unit, e.g. ``ivm60_s <= 6.5 s``; all or nothing."""
 
     metric = models.CharField(
-        max_length=50, choices=METRIC_CHOICES, blank=True, help_text="a simcore result key"
+        max_length=50, validators=[validate_metric], blank=True, help_text="a simcore result key"
     )
     comparator = models.CharField(max_length=2, choices=Comparator, blank=True)
     threshold = models.FloatField(null=True, blank=True)

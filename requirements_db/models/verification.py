@@ -16,7 +16,7 @@ from django.db import models
 from evstudy.projects.models import project_field
 from requirements_db.choices import Comparator, Verdict
 
-from .requirements import METRIC_CHOICES, TestCase
+from .requirements import TestCase, validate_metric
 
 
 class TestLog(models.Model):
@@ -87,7 +87,7 @@ class Verification(models.Model):
         null=True, blank=True, help_text="the scenario's result object (expectations, trace)"
     )
     # Blank for scenario evidence, whose verdict is the scenario's own pass/fail.
-    metric = models.CharField(max_length=50, choices=METRIC_CHOICES, blank=True)
+    metric = models.CharField(max_length=50, validators=[validate_metric], blank=True)
     comparator = models.CharField(max_length=2, choices=Comparator, blank=True)
     threshold = models.FloatField(null=True, blank=True)
     unit = models.CharField(max_length=30, blank=True)

@@ -22,6 +22,7 @@ from .base import (
     Figure,
     Procedure,
     all_figures,
+    combined_of,
     energy_cycle,
     energy_figures,
     figure_of,
@@ -29,6 +30,7 @@ from .base import (
     names,
     parts_of,
     procedures,
+    refusal,
     run_test,
 )
 
@@ -58,6 +60,7 @@ __all__ = [
     "Figure",
     "Procedure",
     "all_figures",
+    "combined_of",
     "braking",
     "energy_cycle",
     "energy_figures",
@@ -69,5 +72,6 @@ __all__ = [
     "parts_of",
     "procedures",
     "range_test",
+    "refusal",
     "run_test",
 ]

@@ -21,7 +21,7 @@ from ..registry import Registry
 from ..result import SimResult
 from ..simulate import simulate
 from ..spec import VehicleSpec
-from ..strategies import make_strategy
+from ..strategies import STRATEGIES, make_strategy
 from ..strategies.global_optimum import run_global_optimum
 from ..units import J_PER_KWH, KWH_PER_GALLON_EQUIVALENT, MILE_M, MPS_TO_MPH
 from ..vehicle import Vehicle
@@ -177,6 +177,23 @@ def energy_cycle(vehicle: Vehicle, strategy: str, regen: bool, cycle: Cycle) -> 
     return {**energy_figures(res), "result": res}
 
 
+def refusal(strategy: str, test: str) -> str | None:
+    """Why ``strategy`` cannot run ``test`` (the non-causal optimum on a performance test or
+    ``all``), or None; an unknown name is refused elsewhere."""
+    strat = STRATEGIES.get(strategy.upper())
+    proc = PROCEDURES.get(test)
+    if (
+        strat is None
+        or strat.causal
+        or (test != ALL and (proc is None or proc.kind != PERFORMANCE))
+    ):
+        return None
+    return (
+        f"strategy {strat.name} is the non-causal whole-cycle optimum and applies to energy "
+        f"cycles only ({', '.join((*names(ENERGY), *names(COMPOSITE)))}), not {test!r}"
+    )
+
+
 def public(out: dict) -> dict:
     return {k: v for k, v in out.items() if k != "result"}
 
@@ -197,17 +214,15 @@ def run_test(
     strategy = (strategy or spec.controller["strategy"]).upper()
     regen = spec.controller["regen"] if regen is None else regen
     try:
-        strat = make_strategy(strategy)  # fail early on an unknown strategy
+        make_strategy(strategy)  # fail early on an unknown strategy
     except ValueError as exc:
         raise SimcoreInputError(str(exc)) from None
     proc = PROCEDURES.get(test)
     if test != CYCLE and test != ALL and proc is None:
         raise SimcoreInputError(f"unknown test {test!r} (one of {', '.join((*PROCEDURES, ALL))})")
-    if not strat.causal and (test == ALL or proc.kind == PERFORMANCE):
-        raise SimcoreInputError(
-            f"strategy {strategy} is the non-causal whole-cycle optimum and applies to energy "
-            f"cycles only ({', '.join((*names(ENERGY), *names(COMPOSITE)))}), not {test!r}"
-        )
+    refused = refusal(strategy, test)
+    if refused:
+        raise SimcoreInputError(refused)
     if test == ALL:
         out = {name: run_test(spec, name, strategy, regen, keep_result=keep_result)
                for name in parts_of(ALL)}  # fmt: skip
@@ -242,3 +257,8 @@ def combined(proc: Procedure, parts: dict[str, dict], strategy: str, regen: bool
         **proc.combine(parts),
         "wall_time_s": sum(parts[p]["wall_time_s"] for p in proc.parts),
     }
+
+
+def combined_of(test: str, parts: dict[str, dict], strategy: str, regen: bool) -> dict:
+    """:func:`combined` by the composite's name."""
+    return combined(PROCEDURES[test], parts, strategy, regen)

@@ -129,7 +129,7 @@ def make_study(vehicle, tests, strategies=("FR", "TA")) -> Study:
 
 def assert_every_run_done_once(runs, logs: str = "") -> None:
     """No run lost or stuck (all finished), none duplicated (one series row per part)."""
-    from tradestudy.jobs import parts_of
+    from simcore.procedures import parts_of
 
     for run in Run.objects.filter(id__in=[r.id for r in runs]):
         assert run.status == "succeeded", (run.status, run.error, logs)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import simcore
+from simcore import procedures
 from simcore.cycles import builtin_cycle
 from simcore.result import SERIES, STEP_SERIES
 from tradestudy import jobs
@@ -70,10 +71,10 @@ def test_it_reports_progress_between_the_parts_of_all(architecture, monkeypatch)
     )
     run = jobs.execute_run(jobs.queue_run(architecture, "all").id)
     assert run.status == "succeeded", run.error
-    assert seen == sorted(seen) and len(seen) == len(jobs.parts_of("all")) - 1
+    assert seen == sorted(seen) and len(seen) == len(procedures.parts_of("all")) - 1
     assert seen[0] > 0 and seen[-1] < 100 and run.progress == 100
-    assert set(run.results) == {*jobs.parts_of("all"), "range"}
-    assert run.series.count() == len(jobs.parts_of("all"))
+    assert set(run.results) == {*procedures.parts_of("all"), "range"}
+    assert run.series.count() == len(procedures.parts_of("all"))
 
 
 def test_it_marks_a_run_failed_with_simcores_message(architecture):

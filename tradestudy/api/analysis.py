@@ -36,7 +36,7 @@ from evstudy.api.serializers import (
 from evstudy.projects import access
 from simcore.logdata import LogDataError, parse_log_csv
 from tradestudy import analysis, sweeps
-from tradestudy.choices import RunStatus, SimTest
+from tradestudy.choices import TEST_CHOICES, RunStatus
 from tradestudy.models import CalibrationJob, DriveLog, Sweep, ValidationRun
 
 from .serializers import (
@@ -702,7 +702,7 @@ class SweepCreateSerializer(serializers.Serializer):
         'or {"path": "drive_units[rear].gear_ratio", "values": [9, 10, 11]}'
     )
     tests = serializers.ListField(
-        child=serializers.ChoiceField(choices=SimTest.choices), allow_empty=False
+        child=serializers.ChoiceField(choices=TEST_CHOICES), allow_empty=False
     )
     strategy = StrategyField(required=False, allow_blank=True, default="")
     regen = serializers.BooleanField(required=False, allow_null=True, default=None)

@@ -14,8 +14,15 @@ from evstudy.api.serializers import (
     project_choice_field,
     project_field,
 )
-from simcore.spec import STRATEGIES
-from tradestudy.choices import CYCLE_TEST, RUN_TEST_CHOICES, RunStatus, SimTest
+from simcore.procedures import refusal
+from simcore.strategies import STRATEGIES
+from tradestudy.choices import (
+    CYCLE_TEST,
+    RUN_TEST_CHOICES,
+    STRATEGY_CHOICES,
+    TEST_CHOICES,
+    RunStatus,
+)
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -34,7 +41,6 @@ from tradestudy.models import (
 
 # A study's runs are created in one request; this bounds what one request may ask for.
 MAX_RUNS_PER_STUDY = 1000
-PERFORMANCE_TESTS = ("ivm60", "50-70", "braking", "all")
 
 
 def api_path(name: str, *args) -> str:
@@ -43,22 +49,14 @@ def api_path(name: str, *args) -> str:
 
 def strategy_error(strategy: str, test: str) -> str | None:
     """Why a strategy cannot run a test (the non-causal optimum on a performance test)."""
-    from simcore.strategies import make_strategy
-
-    try:
-        causal = make_strategy(strategy).causal
-    except Exception:  # not implemented yet in simcore: the run will fail with its message
-        return None
-    if not causal and test in PERFORMANCE_TESTS:
-        return f"{strategy} is the non-causal whole-cycle optimum: energy cycles only, not {test}"
-    return None
+    return refusal(strategy, test)
 
 
 def spec_strategy_field() -> serializers.ChoiceField:
     """A read-only strategy that may be blank (the spec's own). Declared, because a read-only
     field built from the model loses allow_blank and its schema would refuse ""."""
     return serializers.ChoiceField(
-        choices=list(STRATEGIES),
+        choices=STRATEGY_CHOICES,
         allow_blank=True,
         read_only=True,
         help_text="blank: the spec's own",
@@ -73,7 +71,7 @@ class StrategyField(serializers.ChoiceField):
             "error_messages",
             {"invalid_choice": f'"{{input}}" is not a strategy (one of {", ".join(STRATEGIES)})'},
         )
-        super().__init__(choices=list(STRATEGIES), **kwargs)
+        super().__init__(choices=STRATEGY_CHOICES, **kwargs)
 
     def to_internal_value(self, data):
         if isinstance(data, str):
@@ -356,7 +354,7 @@ class StudyCreateSerializer(serializers.Serializer):
         queryset=ARCHITECTURES_WITH_PARTS, many=True, allow_empty=False
     )
     tests = serializers.ListField(
-        child=serializers.ChoiceField(choices=SimTest.choices), allow_empty=False
+        child=serializers.ChoiceField(choices=TEST_CHOICES), allow_empty=False
     )
     strategies = serializers.ListField(
         child=StrategyField(), required=False, default=list, help_text="empty: each spec's own"

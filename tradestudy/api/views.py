@@ -22,7 +22,7 @@ from evstudy.api.serializers import asked_project, target_project_id
 from evstudy.projects import access
 from simcore.errors import CycleError, SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
-from simcore.spec import STRATEGIES
+from simcore.strategies import STRATEGIES
 from tradestudy import jobs
 from tradestudy.choices import RUN_TEST_CHOICES, CycleSource, RunStatus
 from tradestudy.models import (

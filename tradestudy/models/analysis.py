@@ -16,7 +16,7 @@ from django.db import models
 
 from evstudy.projects.models import project_field
 from simcore.logdata import LoggedDrive
-from tradestudy.choices import STRATEGY_CHOICES, RunStatus
+from tradestudy.choices import RunStatus, validate_strategy
 
 from .architecture import Architecture
 from .studies import PROGRESS_VALIDATORS, RunSeries
@@ -93,7 +93,7 @@ class AnalysisJob(models.Model):
 
     id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
     strategy = models.CharField(
-        max_length=10, choices=STRATEGY_CHOICES, blank=True, help_text="blank: the spec's own"
+        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
     )
     regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
     status = models.CharField(

@@ -18,13 +18,13 @@ from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
 from evstudy.projects.models import project_field, unique_in_project
-from simcore.spec import STRATEGIES
+from simcore.strategies import STRATEGIES
 from tradestudy.choices import (
     CYCLE_TEST,
-    RUN_TEST_CHOICES,
-    STRATEGY_CHOICES,
     RunStatus,
-    SimTest,
+    test_names,
+    validate_run_test,
+    validate_strategy,
 )
 
 from .architecture import Architecture
@@ -84,8 +84,8 @@ class Study(models.Model):
         super().clean()
         unique_in_project(self, "name")
         tests = self.tests if isinstance(self.tests, list) else None
-        if tests is None or any(t not in SimTest.values for t in tests):
-            raise ValidationError({"tests": f"must be a list of {', '.join(SimTest.values)}"})
+        if tests is None or any(t not in test_names() for t in tests):
+            raise ValidationError({"tests": f"must be a list of {', '.join(test_names())}"})
         strategies = self.strategies if isinstance(self.strategies, list) else None
         if strategies is None or any(s not in STRATEGIES for s in strategies):
             raise ValidationError({"strategies": f"must be a list of {', '.join(STRATEGIES)}"})
@@ -122,7 +122,7 @@ class Run(models.Model):
         null=True, blank=True, help_text="the swept parameters' values at this point"
     )
     architecture = models.ForeignKey(Architecture, on_delete=models.PROTECT, related_name="runs")
-    test = models.CharField(max_length=20, choices=RUN_TEST_CHOICES)
+    test = models.CharField(max_length=20, validators=[validate_run_test])
     cycle = models.ForeignKey(
         "tradestudy.DriveCycle",
         on_delete=models.PROTECT,
@@ -137,7 +137,7 @@ class Run(models.Model):
         help_text="the cycle as simulated: name, time_s, speed_mps, grade (frozen at submission)",
     )
     strategy = models.CharField(
-        max_length=10, choices=STRATEGY_CHOICES, blank=True, help_text="blank: the spec's own"
+        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
     )
     regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
     status = models.CharField(

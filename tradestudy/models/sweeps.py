@@ -13,7 +13,7 @@ import uuid
 from django.conf import settings
 from django.db import models
 
-from tradestudy.choices import STRATEGY_CHOICES, RunStatus
+from tradestudy.choices import RunStatus, validate_strategy
 
 from .architecture import Architecture
 from .studies import PROGRESS_VALIDATORS
@@ -32,7 +32,7 @@ class Sweep(models.Model):
     )
     tests = models.JSONField(help_text='test names run at every point, e.g. ["ivm60", "udds"]')
     strategy = models.CharField(
-        max_length=10, choices=STRATEGY_CHOICES, blank=True, help_text="blank: the spec's own"
+        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
     )
     regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
     objectives = models.JSONField(
