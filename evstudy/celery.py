@@ -2,7 +2,7 @@
 
 Tasks live in each app's tasks.py and are found by autodiscovery. Workers consume the
 ``simulations`` queue: ``celery -A evstudy worker -Q simulations``. Without REDIS_URL no worker
-is needed: tradestudy.runner runs the same job functions in the web process.
+is needed: tradestudy.jobs.runner runs the same job functions in the web process.
 """
 
 import logging
@@ -21,7 +21,7 @@ app.autodiscover_tasks()
 
 class RecoverRunsOnConnect(bootsteps.StartStopStep):
     """Each time a worker's consumer (re)connects to the broker, re-dispatch the queued runs
-    and recover the lost ones (tradestudy.jobs.recover_runs).
+    and recover the lost ones (tradestudy.jobs.transport.recover_runs).
 
     A broker that restarted without its data (or lost it) holds no message for the runs still
     queued in the database, and nothing else would send them again. A run dispatched twice is
@@ -31,10 +31,10 @@ class RecoverRunsOnConnect(bootsteps.StartStopStep):
     requires = {"celery.worker.consumer.tasks:Tasks"}
 
     def start(self, consumer) -> None:
-        from tradestudy import jobs
+        from tradestudy.jobs import transport
 
         try:
-            found = jobs.recover_runs(requeue_queued=True)
+            found = transport.recover_runs(requeue_queued=True)
         except Exception:  # the worker must consume even if the database is briefly away
             logger.exception("recovering runs on connecting to the broker failed")
             return

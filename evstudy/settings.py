@@ -180,7 +180,7 @@ LOGGING = {
 }
 
 # Jobs: with REDIS_URL, Celery workers on any machine take runs from the "simulations" queue;
-# without it, the in-process runner (tradestudy.runner, a queue and a daemon thread in the web
+# without it, the in-process runner (tradestudy.jobs.runner, a queue and a daemon thread in the web
 # process) calls the same job functions, so the embedded default needs no broker.
 REDIS_URL = env_redis_url("REDIS_URL")
 # Hard limit of one run; the soft limit a little earlier lets the run be marked failed cleanly.

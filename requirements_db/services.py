@@ -35,6 +35,7 @@ from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.db.models import Max, OuterRef, Subquery
 
+import simcore
 from evstudy.projects.models import Project, default_project
 from evstudy.sync import sync_row
 from requirements_db.choices import (
@@ -54,6 +55,8 @@ from requirements_db.models import (
     Verification,
 )
 from requirements_db.scenarios import ScenarioNotFoundError, scenario_path, sha256_of
+from simcore.reporting import json_safe
+from tradestudy.models import Run
 
 _COMPARE = {
     Comparator.LE: lambda value, threshold: value <= threshold,
@@ -251,9 +254,6 @@ def verify_with_scenario(test_case: TestCase, *, user: Any = None, note: str = "
     describes the scenario that produced the verdict. A scenario that is not valid
     (simcore.scenario.ScenarioError) is refused with the message on ``scenario``.
     """
-    import simcore
-    from tradestudy.jobs import json_safe, simcore_version
-
     if not test_case.scenario:
         raise ValidationError({"scenario": f"{test_case.identifier} names no scenario"})
     try:
@@ -271,7 +271,7 @@ def verify_with_scenario(test_case: TestCase, *, user: Any = None, note: str = "
         test_case=test_case,
         scenario=test_case.scenario,
         scenario_sha256=hashlib.sha256(data).hexdigest(),
-        simcore_version=simcore_version(),
+        simcore_version=simcore.__version__,
         results=json_safe(result.to_dict()),
         verdict=Verdict.PASSED if result.passed else Verdict.FAILED,
         created_by=user if getattr(user, "is_authenticated", False) else None,
@@ -313,8 +313,6 @@ def verify_with_reference_runs(
     With ``only_outdated`` a test case whose newest evidence is current is skipped, so a second
     call after an unchanged reference study judges nothing again.
     """
-    from tradestudy.models import Run
-
     made = []
     cases = TestCase.objects.filter(scenario="", leg__project_id=architecture.project_id)
     cases = cases.exclude(test="").exclude(metric="")
@@ -431,7 +429,6 @@ class _DirectLookups(EvidenceIndex):
 
 def staleness(verification: Verification, index: EvidenceIndex | None = None) -> list[str]:
     """Why a piece of evidence is no longer current (empty when it is current)."""
-    from tradestudy.jobs import simcore_version
 
     index = index or _DirectLookups()
     reasons = []
@@ -439,10 +436,10 @@ def staleness(verification: Verification, index: EvidenceIndex | None = None) ->
     if run is not None:
         if index.spec_of(run.architecture) != run.spec:
             reasons.append(f"architecture {run.architecture.name!r} changed after the run")
-        if run.simcore_version != simcore_version():
+        if run.simcore_version != simcore.__version__:
             reasons.append(
                 f"simcore changed after the run ({run.simcore_version or 'unknown'} -> "
-                f"{simcore_version()})"
+                f"{simcore.__version__})"
             )
     validation = verification.validation
     if validation is not None:
@@ -451,10 +448,10 @@ def staleness(verification: Verification, index: EvidenceIndex | None = None) ->
             reasons.append(
                 f"architecture {validation.architecture.name!r} changed after the validation"
             )
-        if validation.simcore_version != simcore_version():
+        if validation.simcore_version != simcore.__version__:
             reasons.append(
                 f"simcore changed after the validation ({validation.simcore_version or 'unknown'}"
-                f" -> {simcore_version()})"
+                f" -> {simcore.__version__})"
             )
     if verification.scenario:
         now = index.scenario_sha256(verification.scenario)
@@ -462,10 +459,10 @@ def staleness(verification: Verification, index: EvidenceIndex | None = None) ->
             reasons.append(f"scenario file {verification.scenario}.json is gone")
         elif now != verification.scenario_sha256:
             reasons.append(f"scenario {verification.scenario} changed after the verdict")
-        if verification.simcore_version != simcore_version():
+        if verification.simcore_version != simcore.__version__:
             reasons.append(
                 f"simcore changed after the scenario run "
-                f"({verification.simcore_version or 'unknown'} -> {simcore_version()})"
+                f"({verification.simcore_version or 'unknown'} -> {simcore.__version__})"
             )
     test_case = verification.test_case
     if index.changed_after([test_case], verification.judged_at):

@@ -112,10 +112,10 @@ def main() -> int:
     django.setup()
     from django.db import connection, transaction
 
+    from tradestudy.architectures.services import load_architecture_file
     from tradestudy.choices import RunStatus
     from tradestudy.models import Architecture, Run, Sweep
-    from tradestudy.services import load_architecture_file
-    from tradestudy.sweeps import define_sweep, submit_sweep
+    from tradestudy.sweeps.services import define_sweep, submit_sweep
 
     if connection.vendor == "sqlite":
         parser.error("the workers need a server database: set DATABASE_URL to PostgreSQL")

@@ -26,7 +26,7 @@ from tradestudy.models import (
     ValidationRun,
     VehicleBody,
 )
-from tradestudy.services import risk_summary, trade_off_summary
+from tradestudy.risk.services import risk_summary, trade_off_summary
 from tradestudy.spec_fields import spec_help
 
 

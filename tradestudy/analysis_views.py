@@ -24,7 +24,6 @@ from requirements_db.services import verify_with_validation
 from simcore.errors import SpecError
 from simcore.logdata import LOG_SIGNALS
 from simcore.units import MPS_TO_MPH
-from tradestudy import analysis, sweeps
 from tradestudy.analysis_forms import (
     AttachValidationForm,
     CalibrationForm,
@@ -33,10 +32,13 @@ from tradestudy.analysis_forms import (
     SweepForm,
     ValidationForm,
 )
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.calibration import services as calibration_services
 from tradestudy.choices import RunStatus
 from tradestudy.forms import ArchitectureForm
 from tradestudy.models import Architecture, CalibrationJob, RunSeries, Sweep, ValidationRun
-from tradestudy.services import architecture_from_spec
+from tradestudy.sweeps import services as sweep_services
+from tradestudy.validation import services as validation_services
 
 MAX_CHART_POINTS = 4000
 SIGNAL_TITLES = {
@@ -82,14 +84,14 @@ def validation_new(request):
         upload = data["file"]
         try:
             with transaction.atomic():
-                log = analysis.store_drive_log(
+                log = validation_services.store_drive_log(
                     form.logged_drive,
                     architecture=data["architecture"],
                     file_name=upload.name or "",
                     user=request.user,
                     project=data["architecture"].project,
                 )
-                job = analysis.submit_validation(
+                job = validation_services.submit_validation(
                     data["architecture"],
                     log,
                     data["strategy"],
@@ -283,7 +285,7 @@ def sweep_new(request):
         data = form.cleaned_data
         try:
             with transaction.atomic():
-                sweep = sweeps.define_sweep(
+                sweep = sweep_services.define_sweep(
                     data["architecture"],
                     data["parameters"],
                     list(data["tests"]),
@@ -294,7 +296,7 @@ def sweep_new(request):
                     description=data["description"],
                     user=request.user,
                 )
-                sweeps.submit_sweep(sweep, user=request.user)
+                sweep_services.submit_sweep(sweep, user=request.user)
         except ValidationError as exc:
             _apply_errors(
                 form, exc, {"parameters": "parameter_1", "objectives": "objective_1"}, "name"
@@ -426,7 +428,7 @@ def _display_rows(table: dict) -> list[dict]:
 def sweep_detail(request, uuid):
     sweeps_ = Sweep.objects.select_related("architecture__project")
     sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
-    table = sweeps.sweep_table(sweep)
+    table = sweep_services.sweep_table(sweep)
     finished = sweep.submitted_at is not None and sweep.status in (
         RunStatus.SUCCEEDED,
         RunStatus.FAILED,
@@ -458,7 +460,7 @@ def sweep_submit(request, uuid):
         if sweep.submitted_at is not None or sweep.runs.exists():
             messages.info(request, "this sweep was submitted already")
         else:
-            sweeps.submit_sweep(sweep, user=request.user)
+            sweep_services.submit_sweep(sweep, user=request.user)
     return redirect("tradestudy:sweep-detail", uuid)
 
 
@@ -491,7 +493,7 @@ def calibration_new(request):
         try:
             with transaction.atomic():
                 if form.logged_drive is not None:
-                    log = analysis.store_drive_log(
+                    log = validation_services.store_drive_log(
                         form.logged_drive,
                         architecture=data["architecture"],
                         file_name=data["log"].name or "",
@@ -504,7 +506,7 @@ def calibration_new(request):
                     raise ValidationError(
                         {"log": "give a logged drive or at least one measured result"}
                     )
-                job = analysis.submit_calibration(
+                job = calibration_services.submit_calibration(
                     data["architecture"],
                     list(data["parameters"]),
                     targets,

@@ -17,8 +17,8 @@ from tradestudy.analysis_forms import (
     read_text,
     regen_value,
 )
+from tradestudy.library.cycles import cycle_values
 from tradestudy.models import Architecture, DriveCycle
-from tradestudy.services import cycle_values
 
 
 class CycleUploadForm(ProjectChoiceMixin, forms.Form):

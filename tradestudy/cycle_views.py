@@ -11,9 +11,9 @@ from django.views.decorators.http import require_POST
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
 from simcore.units import MPS_TO_MPH
-from tradestudy import jobs
 from tradestudy.choices import CYCLE_TEST
 from tradestudy.cycle_forms import CycleRunForm, CycleUploadForm
+from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import DriveCycle, Run
 
 
@@ -82,7 +82,7 @@ def cycle_run(request, pk):
         return _cycle_page(request, cycle, form, status=400)
     data = form.cleaned_data
     with transaction.atomic():
-        run = jobs.submit_run(
+        run = run_jobs.submit_run(
             data["architecture"],
             CYCLE_TEST,
             data["strategy"],

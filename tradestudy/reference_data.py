@@ -17,16 +17,12 @@ from django.db import transaction
 
 from evstudy.projects.models import default_project
 from requirements_db.services import load_requirement_set
+from tradestudy.architectures.services import library_row, load_architecture_file
+from tradestudy.library.cycles import load_builtin_cycle
 from tradestudy.models import Architecture, DriveUnit, RiskMatrix
-from tradestudy.services import (
-    library_row,
-    load_architecture_file,
-    load_builtin_cycle,
-    load_risk_matrix,
-    load_study,
-    load_trade_off_matrix,
-)
-from tradestudy.sweeps import load_sweep_file
+from tradestudy.risk.services import load_risk_matrix, load_trade_off_matrix
+from tradestudy.studies.services import load_study
+from tradestudy.sweeps.services import load_sweep_file
 
 # The library's generic unit: only the peak power is given, so simcore scales the rest from its
 # reference unit (see simcore.driveunit).

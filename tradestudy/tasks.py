@@ -1,7 +1,7 @@
-"""Celery tasks: thin wrappers that take a job id and call tradestudy.jobs.
+"""Celery tasks: thin wrappers that take a job id and call tradestudy.jobs.claims.
 
 They go to the ``simulations`` queue (CELERY_TASK_ROUTES). Acknowledged late and rejected when
-the worker process is lost, so a killed worker's run is delivered again; jobs.claim_run decides
+the worker process is lost, so a killed worker's run is delivered again; claims.claim_run decides
 whether that delivery runs it, waits, or finds it already done.
 """
 
@@ -10,7 +10,8 @@ from __future__ import annotations
 from celery import shared_task
 from celery.signals import worker_ready
 
-from tradestudy import jobs
+from tradestudy.jobs import transport
+from tradestudy.jobs.claims import process
 
 RETRY_CAP_S = 60.0
 
@@ -24,7 +25,7 @@ RETRY_CAP_S = 60.0
 )
 def run_simulation(self, run_id: str) -> None:
     """Claim the run, simulate it, store results or the error (all in tradestudy.jobs)."""
-    outcome = jobs.process(run_id)
+    outcome = process(run_id)
     if outcome.retry_after_s is not None:
         # The run is held by an attempt that may still be alive: look again when its claim
         # would be stale (at most a minute ahead, so the delayed message is never held past
@@ -40,9 +41,9 @@ def run_simulation(self, run_id: str) -> None:
     max_retries=None,
 )
 def run_job(self, kind: str, job_id: str) -> None:
-    """A validation or calibration job (jobs.job_kinds): the same claim, execute and retry as
+    """A validation or calibration job (tradestudy.jobs.kinds): the same claim, execute and retry as
     run_simulation."""
-    outcome = jobs.process(job_id, kind)
+    outcome = process(job_id, kind)
     if outcome.retry_after_s is not None:
         raise self.retry(countdown=min(outcome.retry_after_s, RETRY_CAP_S))
 
@@ -50,11 +51,11 @@ def run_job(self, kind: str, job_id: str) -> None:
 @shared_task(name="tradestudy.tasks.recover_runs")
 def recover_runs() -> dict:
     """Re-dispatch runs whose attempt was lost (for celery beat or a cron)."""
-    found = jobs.recover_runs()
+    found = transport.recover_runs()
     return {key: [str(run_id) for run_id in ids] for key, ids in found.items()}
 
 
 @worker_ready.connect
 def _recover_on_start(sender=None, **kwargs) -> None:
     # A worker starting after a crash finds the runs its predecessor left RUNNING.
-    jobs.recover_runs()
+    transport.recover_runs()

@@ -16,7 +16,6 @@ from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
-from tradestudy import jobs
 from tradestudy.analysis_forms import FastsimImportForm
 from tradestudy.choices import RunStatus
 from tradestudy.comparison import (
@@ -27,7 +26,8 @@ from tradestudy.comparison import (
 )
 from tradestudy.forms import ArchitectureForm, CompareForm, RunMissingForm, StudyForm
 from tradestudy.models import RiskMatrix, RiskRating, Run, Study, TradeOffMatrix
-from tradestudy.services import risk_summary, trade_off_summary
+from tradestudy.risk.services import risk_summary, trade_off_summary
+from tradestudy.studies import services as study_services
 
 
 @login_required
@@ -83,7 +83,7 @@ def run_missing(request):
         study.full_clean()
         study.save()
         study.architectures.set(architectures)
-        jobs.submit_study(study, user=request.user, combinations=missing)
+        study_services.submit_study(study, user=request.user, combinations=missing)
     return redirect("tradestudy:study-detail", study.uuid)
 
 
@@ -116,7 +116,7 @@ def architecture_new(request):
             study.full_clean()
             study.save()
             study.architectures.set([architecture])
-            jobs.submit_study(study, user=request.user)
+            study_services.submit_study(study, user=request.user)
         messages.success(request, f"architecture {architecture.name} created; study submitted")
         return redirect("tradestudy:study-detail", study.uuid)
     return render(
@@ -148,7 +148,7 @@ def study_new(request):
                 study.created_by = request.user
                 study.save()
                 form.save_m2m()
-                jobs.submit_study(study, user=request.user)
+                study_services.submit_study(study, user=request.user)
             return redirect("tradestudy:study-detail", study.uuid)
     else:
         form = StudyForm(

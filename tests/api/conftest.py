@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import pytest
 from django.contrib.auth import get_user_model
+from django.db import transaction as django_transaction
 from rest_framework.test import APIClient
 
 from evstudy.api.models import Token
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
-from tradestudy import jobs
-from tradestudy.runner import InProcessRunner
-from tradestudy.services import architecture_from_spec
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import transport
+from tradestudy.jobs.runner import InProcessRunner
 
 
 def client_for(user) -> APIClient:
@@ -62,10 +63,10 @@ def architecture(db):
 def no_dispatch(monkeypatch):
     """Jobs are created but not run; returns the ids that would have been dispatched."""
     sent: list = []
-    monkeypatch.setattr(jobs, "dispatch", lambda ids, kind="run": sent.extend(ids))
+    monkeypatch.setattr(transport, "dispatch", lambda ids, kind="run": sent.extend(ids))
     # The test's transaction is rolled back, never committed: hand over at once instead.
     monkeypatch.setattr(
-        jobs.transaction, "on_commit", lambda func, using=None, robust=False: func()
+        django_transaction, "on_commit", lambda func, using=None, robust=False: func()
     )
     return sent
 
@@ -75,6 +76,6 @@ def runner(monkeypatch, settings, transactional_db):
     """The in-process runner, whatever REDIS_URL says; waits for it at the end."""
     settings.REDIS_URL = None
     fresh = InProcessRunner()
-    monkeypatch.setattr("tradestudy.runner.runner", fresh)
+    monkeypatch.setattr("tradestudy.jobs.runner.runner", fresh)
     yield fresh
     assert fresh.join(timeout_s=60)

@@ -6,8 +6,9 @@ from django.utils import timezone
 
 from simcore.parameters import get_value, with_values
 from tests.logged_drives import log_csv
-from tradestudy import jobs
-from tradestudy.models import Architecture, CalibrationJob
+from tradestudy.calibration import services as calibration_services
+from tradestudy.jobs import claims
+from tradestudy.models import Architecture, CalibrationJob, Run
 
 pytestmark = pytest.mark.django_db
 
@@ -69,18 +70,17 @@ def test_it_recovers_the_auxiliary_load_and_saves_a_new_version(
 
 
 def test_it_fits_a_measured_cycle_result(api, architecture, runner, monkeypatch):
-    from tradestudy import jobs
     from tradestudy.models import CalibrationJob
 
     reported: list[int] = []  # what the job's row was told, on the way (the real call is kept)
-    real = jobs.report_progress
+    real = claims.report_progress
 
-    def recording(claim, percent, model=jobs.Run):
+    def recording(claim, percent, model=Run):
         if model is CalibrationJob:
             reported.append(percent)
         real(claim, percent, model)
 
-    monkeypatch.setattr(jobs, "report_progress", recording)
+    monkeypatch.setattr(calibration_services, "report_progress", recording)
     truth = with_values(architecture.to_spec(), {"body.drag_coefficient": 0.30})
     from simcore import run_test
     from simcore.spec import parse_spec
@@ -157,7 +157,7 @@ def test_a_failed_fit_fails_the_job_and_saves_no_architecture(api, architecture,
     assert response.status_code == 202 and no_dispatch
     assert api.delete(f"/api/v1/drive-logs/{log_id}/").status_code == 204
     before = Architecture.objects.count()
-    jobs.process(no_dispatch[0], "calibration")
+    claims.process(no_dispatch[0], "calibration")
     shown = api.get(response["Location"]).json()
     assert (shown["status"], shown["results"]) == ("failed", None)
     assert f"drive log {log_id} is gone" in shown["error"]

@@ -117,7 +117,7 @@ def test_it_names_the_bad_field_and_writes_nothing(
 
 
 def test_a_defined_sweep_is_submitted_once(api, architecture, no_dispatch):
-    from tradestudy.sweeps import define_sweep
+    from tradestudy.sweeps.services import define_sweep
 
     sweep = define_sweep(architecture, [MASS], ["ivm60"], name="defined")
     url = f"/api/v1/sweeps/{sweep.uuid}/submit/"

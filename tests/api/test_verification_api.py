@@ -5,7 +5,7 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 
 from requirements_db.models import TestLog, Verification
 from tests.requirements_factories import ivm60_requirement_and_case
-from tradestudy import jobs
+from tradestudy.jobs import runs as run_jobs
 
 pytestmark = pytest.mark.django_db
 
@@ -16,7 +16,7 @@ def case(db):
 
 
 def test_it_judges_a_run_attached_to_a_test_case(api, case, architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "ivm60").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60").id)
     response = api.post(
         "/api/v1/verifications/", {"test_case": case.pk, "run": str(run.pk)}, format="json"
     )
@@ -70,7 +70,7 @@ def test_it_names_what_is_wrong_with_the_evidence(api, case, body, field):
 
 
 def test_it_refuses_a_run_without_the_metric(api, case, architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "braking").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "braking").id)
     response = api.post(
         "/api/v1/verifications/", {"test_case": case.pk, "run": str(run.pk)}, format="json"
     )

@@ -7,7 +7,8 @@ from django.db import connection
 
 from tests.faults.conftest import assert_every_run_done_once
 from tests.jobs.celery_workers import wait_until
-from tradestudy import jobs
+from tradestudy.jobs import runs as run_jobs
+from tradestudy.jobs import transport
 from tradestudy.models import Run
 
 pytestmark = pytest.mark.django_db(transaction=True)
@@ -24,7 +25,7 @@ def drop_other_connections() -> int:
 
 def test_it_reconnects_and_stores_the_run_once(architecture, workers):
     worker = workers("w1", concurrency=1, EVSTUDY_TEST_RUN_DELAY_S="2")
-    run = jobs.submit_run(architecture, "braking")
+    run = run_jobs.submit_run(architecture, "braking")
     wait_until(
         lambda: Run.objects.filter(id=run.id, status="running").exists(),
         20,
@@ -32,13 +33,13 @@ def test_it_reconnects_and_stores_the_run_once(architecture, workers):
     )
     assert drop_other_connections() >= 1
 
-    assert jobs.wait_for([run.id], timeout_s=30), worker.log()
+    assert transport.wait_for([run.id], timeout_s=30), worker.log()
     run.refresh_from_db()
     assert run.attempts == 1, worker.log()
     assert_every_run_done_once([run], worker.log())
 
     # The worker's idle connections were dropped too: the next run reconnects at its start.
     drop_other_connections()
-    following = jobs.submit_run(architecture, "ivm60")
-    assert jobs.wait_for([following.id], timeout_s=30), worker.log()
+    following = run_jobs.submit_run(architecture, "ivm60")
+    assert transport.wait_for([following.id], timeout_s=30), worker.log()
     assert_every_run_done_once([following], worker.log())

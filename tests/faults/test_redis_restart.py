@@ -12,8 +12,9 @@ import pytest
 
 from tests.faults.conftest import assert_every_run_done_once, make_study
 from tests.jobs.celery_workers import wait_until
-from tradestudy import jobs
+from tradestudy.jobs import transport
 from tradestudy.models import Run, Study
+from tradestudy.studies import services as study_services
 
 pytestmark = pytest.mark.django_db(transaction=True)
 
@@ -23,7 +24,7 @@ def test_it_finishes_every_run_of_a_study_once_across_a_redis_restart(
 ):
     worker = workers("w1", concurrency=2, EVSTUDY_TEST_RUN_DELAY_S="1")
     study = make_study(architecture, ["braking", "ivm60", "50-70"])
-    runs = jobs.submit_study(study)
+    runs = study_services.submit_study(study)
     assert len(runs) == 6
     wait_until(
         lambda: Run.objects.filter(study=study, status="succeeded").exists(),
@@ -36,7 +37,7 @@ def test_it_finishes_every_run_of_a_study_once_across_a_redis_restart(
     time.sleep(2)
     redis_server.start()
 
-    assert jobs.wait_for([r.id for r in runs], timeout_s=60), worker.log()
+    assert transport.wait_for([r.id for r in runs], timeout_s=60), worker.log()
     assert_every_run_done_once(runs, worker.log())
     study = Study.objects.get(pk=study.pk)
     assert (study.status, study.progress) == ("succeeded", 100)

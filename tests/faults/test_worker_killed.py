@@ -6,8 +6,9 @@ import pytest
 
 from tests.faults.conftest import assert_every_run_done_once, make_study
 from tests.jobs.celery_workers import wait_until
-from tradestudy import jobs
+from tradestudy.jobs import transport
 from tradestudy.models import Run, Study
+from tradestudy.studies import services as study_services
 
 pytestmark = pytest.mark.django_db(transaction=True)
 
@@ -16,7 +17,7 @@ def test_it_finishes_the_killed_workers_runs_on_the_other(architecture, workers)
     doomed = workers("doomed", concurrency=1, EVSTUDY_TEST_RUN_DELAY_S="2")
     survivor = workers("survivor", concurrency=1, EVSTUDY_TEST_RUN_DELAY_S="2")
     study = make_study(architecture, ["braking", "ivm60"])
-    runs = jobs.submit_study(study)
+    runs = study_services.submit_study(study)
     # Each worker takes one run at a time: with two running, one of them is the doomed one's.
     wait_until(
         lambda: Run.objects.filter(study=study, status="running").count() == 2,
@@ -25,7 +26,7 @@ def test_it_finishes_the_killed_workers_runs_on_the_other(architecture, workers)
     )
     doomed.kill()
 
-    assert jobs.wait_for([r.id for r in runs], timeout_s=60), survivor.log()
+    assert transport.wait_for([r.id for r in runs], timeout_s=60), survivor.log()
     assert_every_run_done_once(runs, survivor.log())
     taken_over = Run.objects.filter(study=study, attempts=2)
     assert taken_over.count() >= 1

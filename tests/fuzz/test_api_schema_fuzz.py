@@ -55,14 +55,14 @@ TURNS: defaultdict[str, itertools.count] = defaultdict(itertools.count)
 @pytest.fixture(scope="module")
 def existing_ids(django_db_setup, django_db_blocker):
     """Reference data, a finished run with series, a study; their ids by URL prefix."""
-    from tradestudy import jobs
+    from tradestudy.jobs import runs as run_jobs
     from tradestudy.models import Architecture, Run, Study
 
     with django_db_blocker.unblock():
         call_command("load_reference_data", fixtures_dir=ROOT / "fixtures", verbosity=0)
         architecture = Architecture.objects.order_by("pk").first()
-        run = jobs.queue_run(architecture, "braking")
-        jobs.execute_run(run.id)
+        run = run_jobs.queue_run(architecture, "braking")
+        run_jobs.execute_run(run.id)
         study = Study.objects.create(name="fuzz study", tests=["braking"])
         study.architectures.set([architecture])
         ids = {"runs": str(run.pk), "studies": str(study.uuid)}
@@ -89,10 +89,9 @@ def token_header(existing_ids, db, monkeypatch):
     from django.contrib.auth import get_user_model
 
     from evstudy.api.models import Token
-    from tradestudy import jobs
 
     # Jobs are created, never run: the test's transaction is rolled back at the end anyway.
-    monkeypatch.setattr(jobs, "dispatch", lambda ids: None)
+    monkeypatch.setattr("tradestudy.jobs.transport.dispatch", lambda ids: None)
     # The WSGI handler closes the connection after each request; inside the test's
     # transaction it must be kept (as Django's test client does).
     request_started.disconnect(close_old_connections)

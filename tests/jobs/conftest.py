@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from django.conf import settings
 
-from tradestudy.services import architecture_from_spec
+from tradestudy.architectures.services import architecture_from_spec
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "vehicles"
 # A pid no process has (pid_max is at most 2**22 on Linux).

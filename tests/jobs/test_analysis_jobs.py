@@ -6,6 +6,7 @@ import socket
 import uuid
 
 import pytest
+from django.db import transaction as django_transaction
 from django.utils import timezone
 
 from simcore.logdata import parse_log_csv
@@ -13,8 +14,10 @@ from simcore.parameters import with_values
 from tests.jobs.celery_workers import wait_until
 from tests.jobs.conftest import DEAD_PID
 from tests.logged_drives import log_csv
-from tradestudy import analysis, jobs
+from tradestudy.calibration import services as calibration_services
+from tradestudy.jobs import claims, transport
 from tradestudy.models import Architecture, CalibrationJob, ValidationRun
+from tradestudy.validation import services as validation_services
 
 pytestmark = pytest.mark.django_db
 
@@ -26,35 +29,37 @@ def held(monkeypatch):
     """Jobs are queued and the ids kept, not dispatched."""
     sent = []
     monkeypatch.setattr(
-        jobs, "dispatch", lambda ids, kind="run": sent.extend((kind, i) for i in ids)
+        transport, "dispatch", lambda ids, kind="run": sent.extend((kind, i) for i in ids)
     )
     monkeypatch.setattr(
-        jobs.transaction, "on_commit", lambda func, using=None, robust=False: func()
+        django_transaction, "on_commit", lambda func, using=None, robust=False: func()
     )
     return sent
 
 
 def a_validation(architecture) -> ValidationRun:
-    log = analysis.store_drive_log(parse_log_csv(log_csv(architecture.to_spec()), "drive"))
-    return analysis.submit_validation(architecture, log)
+    log = validation_services.store_drive_log(
+        parse_log_csv(log_csv(architecture.to_spec()), "drive")
+    )
+    return validation_services.submit_validation(architecture, log)
 
 
 def a_calibration(architecture) -> CalibrationJob:
     truth = with_values(architecture.to_spec(), {AUX: 900.0})
     text = log_csv(truth, ("battery_current_a",), noise={"battery_current_a": 0.5}, seed=3)
-    log = analysis.store_drive_log(parse_log_csv(text, "aux"))
-    return analysis.submit_calibration(architecture, [AUX], [{"log": log.pk}])
+    log = validation_services.store_drive_log(parse_log_csv(text, "aux"))
+    return calibration_services.submit_calibration(architecture, [AUX], [{"log": log.pk}])
 
 
 def test_one_delivery_claims_a_queued_validation(architecture, held):
     job = a_validation(architecture)
     assert held == [("validation", job.pk)]
-    first = jobs.claim_run(job.pk, ValidationRun)
-    assert first.claim is not None and jobs.claim_run(job.pk, ValidationRun).claim is None
-    assert analysis.execute_validation(first.claim)
+    first = claims.claim_run(job.pk, ValidationRun)
+    assert first.claim is not None and claims.claim_run(job.pk, ValidationRun).claim is None
+    assert validation_services.execute_validation(first.claim)
     job.refresh_from_db()
     assert (job.status, job.progress, job.attempts) == ("succeeded", 100, 1)
-    assert job.worker == jobs.worker_id() and job.wall_time_s >= 0
+    assert job.worker == claims.worker_id() and job.wall_time_s >= 0
     assert set(job.overlay_arrays()) == {
         "time_s",
         *(f"{s}.{kind}" for s in job.log.signals for kind in ("logged", "simulated")),
@@ -63,15 +68,15 @@ def test_one_delivery_claims_a_queued_validation(architecture, held):
 
 def test_a_calibration_whose_claim_was_taken_over_saves_nothing(architecture, held):
     job = a_calibration(architecture)
-    stale = jobs.claim_run(job.pk, CalibrationJob).claim
+    stale = claims.claim_run(job.pk, CalibrationJob).claim
     # a second delivery takes the claim over (the first worker's process is gone)
     CalibrationJob.objects.filter(pk=job.pk).update(worker=f"{socket.gethostname()}:{DEAD_PID}")
-    fresh = jobs.claim_run(job.pk, CalibrationJob).claim
+    fresh = claims.claim_run(job.pk, CalibrationJob).claim
     assert fresh is not None and fresh.attempt == 2
     before = Architecture.objects.count()
-    assert analysis.execute_calibration(stale) is False
+    assert calibration_services.execute_calibration(stale) is False
     assert Architecture.objects.count() == before
-    assert analysis.execute_calibration(fresh) is True
+    assert calibration_services.execute_calibration(fresh) is True
     job.refresh_from_db()
     assert job.status == "succeeded" and Architecture.objects.count() == before + 1
     assert job.calibrated_architecture.derived_from == architecture
@@ -94,7 +99,7 @@ def test_recovery_requeues_a_lost_validation_and_fails_one_out_of_attempts(
         worker=gone,
         attempts=settings.SIMULATION_MAX_ATTEMPTS,
     )
-    found = jobs.recover_runs()
+    found = transport.recover_runs()
     assert found["requeued"] == [lost.pk] and found["failed"] == [spent.pk]
     assert held == [("validation", lost.pk)]
     spent.refresh_from_db()
@@ -109,8 +114,10 @@ def test_both_run_on_a_real_worker(architecture, start_worker):
 
     def done():
         return (
-            ValidationRun.objects.filter(pk=validation.pk, status__in=jobs.FINISHED).exists()
-            and CalibrationJob.objects.filter(pk=calibration.pk, status__in=jobs.FINISHED).exists()
+            ValidationRun.objects.filter(pk=validation.pk, status__in=claims.FINISHED).exists()
+            and CalibrationJob.objects.filter(
+                pk=calibration.pk, status__in=claims.FINISHED
+            ).exists()
         )
 
     wait_until(done, 60, poll_s=0.1, what="the jobs")
@@ -118,5 +125,5 @@ def test_both_run_on_a_real_worker(architecture, start_worker):
     calibration.refresh_from_db()
     assert validation.status == "succeeded", (validation.error, worker.log())
     assert calibration.status == "succeeded", (calibration.error, worker.log())
-    assert validation.worker != jobs.worker_id() != calibration.worker
+    assert validation.worker != claims.worker_id() != calibration.worker
     assert abs(calibration.results["fitted"][AUX] - 900.0) < 3 * calibration.results["sigma"][AUX]

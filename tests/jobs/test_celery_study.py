@@ -10,7 +10,7 @@ from django.contrib.auth import get_user_model
 from evstudy.api.models import Token
 from tests.members import join
 from tests.requirements_factories import ivm60_requirement_and_case
-from tradestudy import jobs
+from tradestudy.jobs import claims, transport
 from tradestudy.models import Run
 
 pytestmark = pytest.mark.django_db(transaction=True)
@@ -47,11 +47,11 @@ def test_it_runs_a_study_on_the_workers_and_verifies_a_requirement(
     assert status == 202 and headers["Location"] == f"/api/v1/studies/{study['id']}/"
     assert len(study["runs"]) == 8
 
-    assert jobs.wait_for([run["id"] for run in study["runs"]], timeout_s=60), worker.log()
+    assert transport.wait_for([run["id"] for run in study["runs"]], timeout_s=60), worker.log()
     _, _, study = call(live_server, key, "GET", headers["Location"])
     assert (study["status"], study["progress"]) == ("succeeded", 100)
     hosts = set(Run.objects.values_list("worker", flat=True))
-    assert all(":" in host for host in hosts) and jobs.worker_id() not in hosts
+    assert all(":" in host for host in hosts) and claims.worker_id() not in hosts
 
     ivm60 = next(run for run in study["runs"] if run["test"] == "ivm60")
     status, _, verification = call(

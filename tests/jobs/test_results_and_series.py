@@ -9,15 +9,15 @@ import simcore
 from simcore import procedures
 from simcore.cycles import builtin_cycle
 from simcore.result import SERIES, STEP_SERIES
-from tradestudy import jobs
 from tradestudy.api.views import flatten
+from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import RunSeries
 
 pytestmark = pytest.mark.django_db
 
 
 def test_it_keeps_every_sample_of_a_cycle(architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "udds", strategy="TA").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "udds", strategy="TA").id)
     assert run.status == "succeeded", run.error
     (stored,) = run.series.all()
     arrays = stored.arrays()
@@ -31,7 +31,7 @@ def test_it_keeps_every_sample_of_a_cycle(architecture):
 
 
 def test_it_stores_the_series_in_a_fraction_of_their_json_size(architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "udds").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "udds").id)
     stored = run.series.get()
     arrays = stored.arrays()
     as_json = json.dumps({name: values.tolist() for name, values in arrays.items()})
@@ -41,7 +41,9 @@ def test_it_stores_the_series_in_a_fraction_of_their_json_size(architecture):
 
 
 def test_it_stores_the_same_figures_as_simcore(architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "hwfet", strategy="TA", regen=False).id)
+    run = run_jobs.execute_run(
+        run_jobs.queue_run(architecture, "hwfet", strategy="TA", regen=False).id
+    )
     expected = simcore.run_test(simcore.parse_spec(run.spec), "hwfet", strategy="TA", regen=False)
     assert set(run.results) == set(expected)
     for key, value in flatten(expected).items():
@@ -50,7 +52,7 @@ def test_it_stores_the_same_figures_as_simcore(architecture):
 
 
 def test_it_assembles_range_from_its_parts_as_simcore_does(architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "range").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "range").id)
     expected = simcore.run_test(simcore.parse_spec(run.spec), "range")
     assert set(run.results) == set(expected)
     assert run.results["range_combined_mi"] == pytest.approx(expected["range_combined_mi"])
@@ -65,11 +67,11 @@ def test_it_assembles_range_from_its_parts_as_simcore_does(architecture):
 
 def test_it_reports_progress_between_the_parts_of_all(architecture, monkeypatch):
     seen = []
-    original = jobs.report_progress
+    original = run_jobs.report_progress
     monkeypatch.setattr(
-        jobs, "report_progress", lambda claim, p: (seen.append(p), original(claim, p))
+        run_jobs, "report_progress", lambda claim, p: (seen.append(p), original(claim, p))
     )
-    run = jobs.execute_run(jobs.queue_run(architecture, "all").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "all").id)
     assert run.status == "succeeded", run.error
     assert seen == sorted(seen) and len(seen) == len(procedures.parts_of("all")) - 1
     assert seen[0] > 0 and seen[-1] < 100 and run.progress == 100
@@ -78,10 +80,10 @@ def test_it_reports_progress_between_the_parts_of_all(architecture, monkeypatch)
 
 
 def test_it_marks_a_run_failed_with_simcores_message(architecture):
-    run = jobs.queue_run(architecture, "udds")
+    run = run_jobs.queue_run(architecture, "udds")
     run.spec["body"]["mass_kg"] = -5
     run.save(update_fields=["spec"])
-    run = jobs.execute_run(run.id)
+    run = run_jobs.execute_run(run.id)
     assert (run.status, run.progress) == ("failed", 100)
     assert run.error == "body.mass_kg: must be > 0 (got -5)"
     assert not run.series.exists() and run.results is None

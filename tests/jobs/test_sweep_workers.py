@@ -13,8 +13,8 @@ from evstudy.api.models import Token
 from tests.jobs.celery_workers import wait_until
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Run, Sweep
-from tradestudy.services import architecture_from_spec
 
 pytestmark = pytest.mark.django_db(transaction=True)
 

@@ -12,7 +12,8 @@ import pytest
 import redis
 
 from tests.jobs.celery_workers import wait_until
-from tradestudy import jobs
+from tradestudy.jobs import runs as run_jobs
+from tradestudy.jobs import transport
 from tradestudy.models import Run, RunSeries
 
 pytestmark = pytest.mark.django_db(transaction=True)
@@ -36,11 +37,11 @@ def broker_is_empty(url):
 
 def test_it_runs_again_once_when_the_pool_process_is_killed(architecture, start_worker):
     worker = start_worker("crash-child", concurrency=1, **SLOW)
-    run = jobs.submit_run(architecture, "udds")
+    run = run_jobs.submit_run(architecture, "udds")
     first = wait_until(lambda: running_attempt(run.id, 1), 20, what="the first attempt")
     os.kill(int(first["worker"].rsplit(":", 1)[1]), signal.SIGKILL)
 
-    assert jobs.wait_for([run.id], timeout_s=30), worker.log()
+    assert transport.wait_for([run.id], timeout_s=30), worker.log()
     run.refresh_from_db()
     assert (run.status, run.attempts, run.error) == ("succeeded", 2, ""), worker.log()
     assert run.worker != first["worker"]
@@ -52,13 +53,13 @@ def test_it_runs_again_once_when_the_whole_worker_is_killed(
     architecture, start_worker, celery_broker
 ):
     doomed = start_worker("crash-all", concurrency=1, **SLOW)
-    run = jobs.submit_run(architecture, "udds")
+    run = run_jobs.submit_run(architecture, "udds")
     wait_until(lambda: running_attempt(run.id, 1), 20, what="the first attempt")
     doomed.kill()
     assert Run.objects.get(id=run.id).status == "running"
 
     rescuer = start_worker("rescuer", concurrency=1, **SLOW)
-    assert jobs.wait_for([run.id], timeout_s=40), rescuer.log()
+    assert transport.wait_for([run.id], timeout_s=40), rescuer.log()
     # The killed worker's message comes back after the visibility timeout; it must find the
     # run done and change nothing.
     wait_until(lambda: broker_is_empty(celery_broker), 40, what="the lost message to drain")
@@ -69,11 +70,11 @@ def test_it_runs_again_once_when_the_whole_worker_is_killed(
 
 def test_it_marks_the_run_failed_when_it_is_out_of_attempts(architecture, start_worker):
     worker = start_worker("crash-once", concurrency=1, SIMULATION_MAX_ATTEMPTS="1", **SLOW)
-    run = jobs.submit_run(architecture, "udds")
+    run = run_jobs.submit_run(architecture, "udds")
     first = wait_until(lambda: running_attempt(run.id, 1), 20, what="the first attempt")
     os.kill(int(first["worker"].rsplit(":", 1)[1]), signal.SIGKILL)
 
-    assert jobs.wait_for([run.id], timeout_s=30), worker.log()
+    assert transport.wait_for([run.id], timeout_s=30), worker.log()
     run.refresh_from_db()
     assert run.status == "failed"
     assert run.error.startswith("the worker running this run was lost 1 times")

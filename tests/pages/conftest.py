@@ -16,7 +16,7 @@ import pytest
 from django.conf import settings as django_settings
 
 from tests.api.conftest import no_dispatch  # noqa: F401  (a fixture the page tests share)
-from tradestudy.runner import InProcessRunner
+from tradestudy.jobs.runner import InProcessRunner
 
 CHROMIUM = shutil.which("chromium")
 CHROMIUM_ARGS = [
@@ -64,7 +64,7 @@ def runner(monkeypatch, settings, transactional_db):
     """The in-process runner, whatever REDIS_URL says; drained at the end of the test."""
     settings.REDIS_URL = None
     fresh = InProcessRunner()
-    monkeypatch.setattr("tradestudy.runner.runner", fresh)
+    monkeypatch.setattr("tradestudy.jobs.runner.runner", fresh)
     yield fresh
     assert fresh.join(timeout_s=60)
 

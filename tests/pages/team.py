@@ -17,8 +17,9 @@ from requirements_db.models import Requirement, TestCase
 from simcore.logdata import parse_log_csv
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
-from tradestudy import analysis
-from tradestudy.jobs import execute_run, queue_run
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.calibration import services as calibration_services
+from tradestudy.jobs.runs import execute_run, queue_run
 from tradestudy.models import (
     Architecture,
     DriveCycle,
@@ -28,7 +29,7 @@ from tradestudy.models import (
     TradeOffMatrix,
 )
 from tradestudy.reference_data import load_reference_data
-from tradestudy.services import architecture_from_spec
+from tradestudy.validation import services as validation_services
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 PASSWORD = "a-long-test-password-42"
@@ -248,11 +249,11 @@ def make_team(*, run: bool = True) -> Team:
     q_arch = architecture_from_spec(document, project=q)
     first = queue_run(arch, "udds", user=users["owner"])
     run_ = execute_run(first.id) if run else first
-    log = analysis.store_drive_log(
+    log = validation_services.store_drive_log(
         parse_log_csv(LOG_CSV, name="drive"), architecture=arch, user=users["owner"]
     )
-    validation = analysis.submit_validation(arch, log, user=users["owner"])
-    calibration = analysis.submit_calibration(
+    validation = validation_services.submit_validation(arch, log, user=users["owner"])
+    calibration = calibration_services.submit_calibration(
         arch,
         ["battery.auxiliary_load_w"],
         [{"test": "udds", "metric": "energy_kwh_per_100mi", "value": 24.0}],

@@ -12,7 +12,7 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 
 from tests.logged_drives import log_csv
 from tests.members import join
-from tradestudy import jobs
+from tradestudy.jobs import claims
 from tradestudy.models import Architecture, CalibrationJob, DriveLog, Sweep, ValidationRun
 from tradestudy.reference_data import load_reference_data
 
@@ -206,7 +206,7 @@ def test_a_calibration_from_the_form_shows_its_fit_and_the_new_version(member, a
     )
     job = CalibrationJob.objects.get()
     assert response.status_code == 302 and response["Location"] == f"/calibrations/{job.pk}/"
-    jobs.process(job.pk, "calibration")
+    claims.process(job.pk, "calibration")
     job.refresh_from_db()
     assert job.status == "succeeded", job.error
     html = member.get(f"/calibrations/{job.pk}/").content.decode()

@@ -124,7 +124,7 @@ def test_it_builds_an_architecture_runs_studies_and_draws_every_chart(page, sett
 
 
 def test_it_turns_requirements_verified_by_a_run_and_by_a_scenario(page):
-    from tradestudy.jobs import execute_run, queue_run
+    from tradestudy.jobs.runs import execute_run, queue_run
 
     arch3 = Architecture.objects.get(name__startswith="Architecture 3")
     run = execute_run(queue_run(arch3, "ivm60").id)

@@ -10,8 +10,8 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 from evstudy.projects.models import Role, default_project
 from simcore.cycles import builtin_cycle
 from tests.jobs.conftest import vehicle_document
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, DriveCycle, Run
-from tradestudy.services import architecture_from_spec
 
 from .conftest import assert_charts_drawn, shoot
 from .team import user

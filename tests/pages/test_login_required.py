@@ -20,7 +20,7 @@ def loaded(settings):
     load_reference_data(Path(settings.BASE_DIR) / "fixtures")
     arch = Architecture.objects.order_by("name").first()
     study = Study.objects.order_by("name").first()
-    from tradestudy.jobs import execute_run, queue_run
+    from tradestudy.jobs.runs import execute_run, queue_run
 
     run = execute_run(queue_run(arch, "udds").id)
     return arch, study, run

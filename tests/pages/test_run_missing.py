@@ -5,9 +5,9 @@ import pytest
 from django.contrib.auth import get_user_model
 
 from tests.members import join
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.comparison import ALL_TESTS, STRATEGY_CYCLES, TABLE_STRATEGIES
 from tradestudy.models import Architecture, Study
-from tradestudy.services import architecture_from_spec
 
 pytestmark = pytest.mark.django_db
 

@@ -12,8 +12,8 @@ from evstudy.projects import access, services
 from evstudy.projects.models import Membership, Project, Role, default_project
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, DriveUnit, Run
-from tradestudy.services import architecture_from_spec
 
 pytestmark = pytest.mark.django_db
 

@@ -4,8 +4,8 @@ import pytest
 
 from requirements_db.services import requirement_status, verify_with_reference_runs
 from tests.jobs.conftest import vehicle_document
-from tradestudy import jobs
-from tradestudy.services import architecture_from_spec
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import runs as run_jobs
 
 pytestmark = pytest.mark.django_db
 
@@ -18,9 +18,9 @@ def architecture():
 def test_it_judges_a_test_case_on_the_newest_run_of_its_test(architecture, test_case, requirement):
     test_case.requirements.set([requirement])
     # a run with an overridden strategy is not the reference run and is not used
-    jobs.execute_run(jobs.queue_run(architecture, "ivm60", strategy="TA").id)
+    run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60", strategy="TA").id)
     assert verify_with_reference_runs(architecture) == []
-    run = jobs.execute_run(jobs.queue_run(architecture, "ivm60").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60").id)
     made = verify_with_reference_runs(architecture)
     assert [v.run_id for v in made] == [run.id]
     assert made[0].measured_value == pytest.approx(run.results["ivm60_s"])

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from django.core.exceptions import ValidationError
 
+import simcore
 from requirements_db.choices import Verdict, VerificationStatus
 from requirements_db.models import Requirement, TestCase, TestLeg, Verification
 from requirements_db.scenarios import sha256_of
@@ -19,7 +20,6 @@ from requirements_db.services import (
     verify_scenarios,
     verify_with_scenario,
 )
-from tradestudy import jobs
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "fixtures" / "scenarios"
 
@@ -52,7 +52,7 @@ def test_it_stores_the_verdict_the_results_the_hash_and_the_version(power_up, sc
     assert verification.source == "scenario"
     assert verification.scenario == "pm_power_up_nominal"
     assert verification.scenario_sha256 == sha256_of(scenario_dir / "pm_power_up_nominal.json")
-    assert verification.simcore_version == jobs.simcore_version()
+    assert verification.simcore_version == simcore.__version__
     assert verification.results["passed"] is True
     assert verification.results["expectations"][0]["observed_time_s"] is not None
     assert (verification.run, verification.test_log, verification.metric) == (None, None, "")
@@ -94,7 +94,7 @@ def test_it_goes_stale_when_the_file_is_gone(power_up, scenario_dir):
 
 def test_it_goes_stale_with_another_simcore_version(power_up, monkeypatch):
     verification = verify_with_scenario(power_up)
-    monkeypatch.setattr(jobs, "simcore_version", lambda: "99.0.0")
+    monkeypatch.setattr(simcore, "__version__", "99.0.0")
     reasons = staleness(verification)
     assert len(reasons) == 1 and "simcore changed after the scenario run" in reasons[0]
 

@@ -13,9 +13,9 @@ from requirements_db.services import (
     verify_with_test_log,
 )
 from tests.jobs.conftest import vehicle_document
-from tradestudy import jobs
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import Run
-from tradestudy.services import architecture_from_spec
 
 pytestmark = pytest.mark.django_db
 
@@ -29,7 +29,7 @@ def linked_case(test_case, requirement):
 @pytest.fixture
 def run():
     architecture = architecture_from_spec(vehicle_document())
-    return jobs.execute_run(jobs.queue_run(architecture, "ivm60", strategy="FR").id)
+    return run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60", strategy="FR").id)
 
 
 def log(value):

@@ -11,8 +11,10 @@ from simcore.logdata import parse_log_csv
 from tests.jobs.conftest import vehicle_document
 from tests.logged_drives import log_csv, scaled_noise_free
 from tests.members import join
-from tradestudy import analysis, jobs
-from tradestudy.services import architecture_from_spec
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import claims, transport
+from tradestudy.jobs import runs as run_jobs
+from tradestudy.validation import services as validation_services
 
 pytestmark = pytest.mark.django_db
 
@@ -25,13 +27,13 @@ def architecture(db):
 @pytest.fixture(autouse=True)
 def held(monkeypatch):
     # jobs are executed by the test itself, not dispatched
-    monkeypatch.setattr(jobs, "dispatch", lambda ids, kind="run": None)
+    monkeypatch.setattr(transport, "dispatch", lambda ids, kind="run": None)
 
 
 def validated(architecture, csv_text):
-    log = analysis.store_drive_log(parse_log_csv(csv_text, "drive"))
-    job = analysis.submit_validation(architecture, log)
-    jobs.process(job.pk, "validation")
+    log = validation_services.store_drive_log(parse_log_csv(csv_text, "drive"))
+    job = validation_services.submit_validation(architecture, log)
+    claims.process(job.pk, "validation")
     job.refresh_from_db()
     assert job.status == "succeeded", job.error
     return job
@@ -104,15 +106,17 @@ def test_it_refuses_a_metric_the_validation_does_not_give(architecture, metric, 
 
 
 def test_a_queued_validation_is_refused(architecture):
-    log = analysis.store_drive_log(parse_log_csv(log_csv(architecture.to_spec()), "drive"))
-    job = analysis.submit_validation(architecture, log)
+    log = validation_services.store_drive_log(
+        parse_log_csv(log_csv(architecture.to_spec()), "drive")
+    )
+    job = validation_services.submit_validation(architecture, log)
     with pytest.raises(ValidationError, match="has not succeeded"):
         verify_with_validation(case("nccp_min")[0], job)
 
 
 def test_evidence_is_exactly_one_kind(architecture):
     job = validated(architecture, log_csv(architecture.to_spec()))
-    run = jobs.execute_run(jobs.queue_run(architecture, "ivm60").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60").id)
     test_case, _ = case("nccp_min")
     with pytest.raises(IntegrityError), transaction.atomic():
         Verification.objects.create(

@@ -6,8 +6,8 @@ from django.core.exceptions import ValidationError
 from requirements_db.models import TestLog
 from requirements_db.services import verify_with_run, verify_with_test_log
 from tests.jobs.conftest import vehicle_document
-from tradestudy import jobs
-from tradestudy.services import architecture_from_spec
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import runs as run_jobs
 
 pytestmark = pytest.mark.django_db
 
@@ -19,7 +19,7 @@ def architecture():
 
 @pytest.fixture
 def ivm60_run(architecture):
-    return jobs.execute_run(jobs.queue_run(architecture, "ivm60", strategy="FR").id)
+    return run_jobs.execute_run(run_jobs.queue_run(architecture, "ivm60", strategy="FR").id)
 
 
 def test_it_judges_a_run_on_the_test_cases_metric(test_case, ivm60_run):
@@ -41,13 +41,13 @@ def test_it_fails_a_run_that_misses_the_threshold(test_case, ivm60_run):
 
 
 def test_it_finds_the_metric_in_the_results_of_all(test_case, architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "all", strategy="FR").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "all", strategy="FR").id)
     verification = verify_with_run(test_case, run)
     assert verification.measured_value == pytest.approx(run.results["ivm60"]["ivm60_s"])
 
 
 def test_it_refuses_a_run_without_the_metric(test_case, architecture):
-    run = jobs.execute_run(jobs.queue_run(architecture, "braking").id)
+    run = run_jobs.execute_run(run_jobs.queue_run(architecture, "braking").id)
     with pytest.raises(ValidationError) as caught:
         verify_with_run(test_case, run)
     assert caught.value.message_dict == {
@@ -56,7 +56,7 @@ def test_it_refuses_a_run_without_the_metric(test_case, architecture):
 
 
 def test_it_refuses_a_run_that_has_not_succeeded(test_case, architecture):
-    run = jobs.queue_run(architecture, "ivm60")
+    run = run_jobs.queue_run(architecture, "ivm60")
     with pytest.raises(ValidationError) as caught:
         verify_with_run(test_case, run)
     assert list(caught.value.message_dict) == ["run"]

@@ -20,9 +20,9 @@ from simcore.logdata import parse_log_csv
 from tests.api.conftest import client_for, no_dispatch  # noqa: F401 (no_dispatch: a fixture)
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
-from tradestudy import jobs, sweeps
-from tradestudy.analysis import store_drive_log
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.choices import RunStatus
+from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import (
     Battery,
     CalibrationJob,
@@ -40,7 +40,8 @@ from tradestudy.models import (
     ValidationRun,
     VehicleBody,
 )
-from tradestudy.services import architecture_from_spec
+from tradestudy.sweeps import services as sweep_services
+from tradestudy.validation.services import store_drive_log
 
 ROLES = ("owner", "editor", "viewer", "outsider")
 P_NAME, Q_NAME = "Powertrain P", "Chassis Q"
@@ -179,7 +180,7 @@ def architecture(w: World):
 def succeeded_run(w: World, **fields):
     """A succeeded ivm60 run of P's architecture made by P's editor, with results and series
     (not simulated: the figures are made up)."""
-    run = jobs.queue_run(w.get("architecture"), "ivm60", user=w.users["editor"], **fields)
+    run = run_jobs.queue_run(w.get("architecture"), "ivm60", user=w.users["editor"], **fields)
     run.status, run.progress, run.results = RunStatus.SUCCEEDED, 100, {"ivm60_s": 6.0}
     run.save()
     arrays = {"time_s": np.array([0.0, 1.0, 2.0]), "speed_mps": np.array([0.0, 5.0, 10.0])}
@@ -297,7 +298,7 @@ def calibration(w: World) -> CalibrationJob:
 @maker
 def sweep(w: World):
     """Defined by P's editor and never submitted."""
-    return sweeps.define_sweep(
+    return sweep_services.define_sweep(
         w.get("architecture"),
         [{"path": "body.mass_kg", "values": [2000, 2100]}],
         ["ivm60"],

@@ -13,9 +13,9 @@ from simcore.logdata import parse_log_csv
 from tests.api.conftest import client_for
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
-from tradestudy import jobs
-from tradestudy.analysis import store_drive_log
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.choices import RunStatus
+from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -27,7 +27,7 @@ from tradestudy.models import (
     ValidationRun,
     VehicleBody,
 )
-from tradestudy.services import architecture_from_spec
+from tradestudy.validation.services import store_drive_log
 
 from .conftest import LOG_CSV, ROLES, World, key_of, row_counts, row_of
 
@@ -218,7 +218,7 @@ def architecture_in(project, name: str) -> Architecture:
 
 
 def succeeded_run_of(architecture):
-    run = jobs.queue_run(architecture, "ivm60")
+    run = run_jobs.queue_run(architecture, "ivm60")
     run.status, run.results = RunStatus.SUCCEEDED, {"ivm60_s": 6.0}
     run.save()
     return run

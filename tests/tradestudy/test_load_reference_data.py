@@ -20,7 +20,7 @@ from tradestudy.models import (
     Study,
     TradeOffMatrix,
 )
-from tradestudy.services import risk_summary
+from tradestudy.risk.services import risk_summary
 
 pytestmark = pytest.mark.django_db
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from tradestudy.risk import (
+from tradestudy.risk.scoring import (
     Criterion,
     normalise,
     preferred,

@@ -4,8 +4,9 @@ import pytest
 from django.core.exceptions import ValidationError
 from django.db import IntegrityError, transaction
 
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import RiskCase, RiskMatrix, RiskRating
-from tradestudy.services import architecture_from_spec, risk_summary
+from tradestudy.risk.services import risk_summary
 
 pytestmark = pytest.mark.django_db
 

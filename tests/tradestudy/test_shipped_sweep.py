@@ -9,7 +9,7 @@ from django.core.management import call_command
 
 from simcore.sweep import linear_sensitivity
 from tradestudy.models import Sweep
-from tradestudy.sweeps import sweep_points
+from tradestudy.sweeps.services import sweep_points
 
 pytestmark = pytest.mark.django_db
 

@@ -4,8 +4,8 @@ import pytest
 from django.core.exceptions import ValidationError
 
 from simcore.errors import SpecError
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, Battery, DriveUnit, VehicleBody
-from tradestudy.services import architecture_from_spec
 
 
 def _nothing_written():

@@ -2,8 +2,8 @@
 
 import pytest
 
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, Battery, DriveUnit, VehicleBody
-from tradestudy.services import architecture_from_spec
 
 
 @pytest.mark.django_db

@@ -8,8 +8,8 @@ import pytest
 
 from simcore.spec import parse_spec
 from tests.tradestudy.conftest import INTERFACES_EXAMPLE
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture
-from tradestudy.services import architecture_from_spec
 
 VEHICLES_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "vehicles"
 

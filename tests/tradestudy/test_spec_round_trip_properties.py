@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from simcore.spec import SCHEMA
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture
-from tradestudy.services import architecture_from_spec
 
 _names = itertools.count()
 

@@ -6,14 +6,9 @@ import pytest
 from django.core.exceptions import ValidationError
 from django.core.management import call_command
 
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Run, Study
-from tradestudy.services import (
-    architecture_from_spec,
-    execute_run,
-    queue_run,
-    run_study_inline,
-    study_combinations,
-)
+from tradestudy.studies.services import execute_run, queue_run, run_study_inline, study_combinations
 
 pytestmark = pytest.mark.django_db
 

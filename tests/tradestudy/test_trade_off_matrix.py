@@ -6,6 +6,7 @@ from datetime import timedelta
 import pytest
 from django.utils import timezone
 
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import (
     RiskCase,
     RiskMatrix,
@@ -15,7 +16,7 @@ from tradestudy.models import (
     TradeOffMatrix,
     TradeOffScore,
 )
-from tradestudy.services import architecture_from_spec, trade_off_summary
+from tradestudy.risk.services import trade_off_summary
 
 pytestmark = pytest.mark.django_db
 

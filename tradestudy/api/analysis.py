@@ -35,9 +35,11 @@ from evstudy.api.serializers import (
 )
 from evstudy.projects import access
 from simcore.logdata import LogDataError, parse_log_csv
-from tradestudy import analysis, sweeps
+from tradestudy.calibration import services as calibration_services
 from tradestudy.choices import TEST_CHOICES, RunStatus
 from tradestudy.models import CalibrationJob, DriveLog, Sweep, ValidationRun
+from tradestudy.sweeps import services as sweep_services
+from tradestudy.validation import services as validation_services
 
 from .serializers import (
     ARCHITECTURES_WITH_PARTS,
@@ -157,7 +159,7 @@ class DriveLogViewSet(
         if errors:
             raise ValidationError(errors)
         log = parse_log(text, data["name"], "file" if file_name else "csv")
-        row = analysis.store_drive_log(
+        row = validation_services.store_drive_log(
             log,
             project=project,
             architecture=architecture,
@@ -215,13 +217,13 @@ class DriveLogViewSet(
         if request.accepted_renderer.format == "csv":
             columns = list(arrays)
             rows = [
-                [analysis._shown(c, float(arrays[c][k])) for c in columns]
+                [validation_services.shown_value(c, float(arrays[c][k])) for c in columns]
                 for k in range(log.time_s.size)
             ]
             return Response({"columns": columns, "rows": rows})
         return Response(
             {
-                name: [analysis._shown(name, float(v)) for v in values]
+                name: [validation_services.shown_value(name, float(v)) for v in values]
                 for name, values in arrays.items()
             }
         )
@@ -407,13 +409,13 @@ class ValidationViewSet(JobViewSet):
                 text = read_upload(upload) if upload is not None else data["csv"]
                 field = "file" if upload is not None else "csv"
                 name = data.get("name") or (upload.name if upload is not None else "") or "log"
-                log = analysis.store_drive_log(
+                log = validation_services.store_drive_log(
                     parse_log(text, name, field),
                     architecture=data["architecture"],
                     file_name=upload.name if upload is not None else "",
                     user=request.user,
                 )
-            return analysis.submit_validation(
+            return validation_services.submit_validation(
                 data["architecture"],
                 log,
                 data["strategy"],
@@ -432,7 +434,7 @@ class ValidationViewSet(JobViewSet):
         if job.status != RunStatus.SUCCEEDED:
             raise NotFound(f"the validation has no overlays (it is {job.status})")
         if request.accepted_renderer.format == "csv":
-            columns, rows = analysis.overlay_table(job)
+            columns, rows = validation_services.overlay_table(job)
             return Response(
                 {"columns": columns, "rows": rows},
                 headers={"Content-Disposition": f'attachment; filename="validation-{job.pk}.csv"'},
@@ -448,10 +450,12 @@ class ValidationViewSet(JobViewSet):
                     name: {
                         "unit": (signals.get(name) or {}).get("unit", ""),
                         "logged": [
-                            analysis._shown(name, float(v)) for v in arrays[f"{name}.logged"]
+                            validation_services.shown_value(name, float(v))
+                            for v in arrays[f"{name}.logged"]
                         ],
                         "simulated": [
-                            analysis._shown(name, float(v)) for v in arrays[f"{name}.simulated"]
+                            validation_services.shown_value(name, float(v))
+                            for v in arrays[f"{name}.simulated"]
                         ],
                     }
                     for name in signals
@@ -510,7 +514,7 @@ class CalibrationCreateSerializer(serializers.Serializer):
     strategy = StrategyField(required=False, allow_blank=True, default="")
     regen = serializers.BooleanField(required=False, allow_null=True, default=None)
     max_nfev = serializers.IntegerField(
-        required=False, default=60, min_value=1, max_value=analysis.MAX_NFEV_LIMIT
+        required=False, default=60, min_value=1, max_value=calibration_services.MAX_NFEV_LIMIT
     )
     name = serializers.CharField(
         max_length=200,
@@ -612,7 +616,7 @@ class CalibrationViewSet(JobViewSet):
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
             access.require_object(request.user, data["architecture"], what="calibrating it")
-            return analysis.submit_calibration(
+            return calibration_services.submit_calibration(
                 data["architecture"],
                 data["parameters"],
                 data["targets"],
@@ -842,7 +846,7 @@ class SweepViewSet(
             serializer.is_valid(raise_exception=True)
             data = serializer.validated_data
             access.require_object(request.user, data["architecture"], what="sweeping it")
-            sweep = sweeps.define_sweep(
+            sweep = sweep_services.define_sweep(
                 data["architecture"],
                 data["parameters"],
                 data["tests"],
@@ -853,7 +857,7 @@ class SweepViewSet(
                 description=data["description"],
                 user=request.user,
             )
-            sweeps.submit_sweep(sweep, user=request.user)
+            sweep_services.submit_sweep(sweep, user=request.user)
             return sweep
 
         return submit_once(request, "sweeps", submit, self._accepted)
@@ -867,7 +871,7 @@ class SweepViewSet(
             locked = Sweep.objects.select_for_update().get(pk=sweep.pk)
             if locked.submitted_at is not None or locked.runs.exists():
                 raise ValidationError({"detail": "this sweep was submitted already"})
-            sweeps.submit_sweep(locked, user=request.user)
+            sweep_services.submit_sweep(locked, user=request.user)
         return self._accepted(sweep)
 
     @extend_schema(
@@ -880,8 +884,8 @@ class SweepViewSet(
         Pareto front of the objectives; CSV with ?format=csv."""
         sweep = self.get_object()
         raw = request.query_params.get("objectives")
-        objectives = sweeps.parse_objectives_param(raw) if raw else sweep.objectives
-        table = sweeps.sweep_table(sweep, objectives)
+        objectives = sweep_services.parse_objectives_param(raw) if raw else sweep.objectives
+        table = sweep_services.sweep_table(sweep, objectives)
         if request.accepted_renderer.format == "csv":
             return Response(
                 {"columns": table["columns"], "rows": table["rows"]},

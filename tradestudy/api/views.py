@@ -23,8 +23,10 @@ from evstudy.projects import access
 from simcore.errors import CycleError, SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.strategies import STRATEGIES
-from tradestudy import jobs
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.choices import RUN_TEST_CHOICES, CycleSource, RunStatus
+from tradestudy.jobs import runs as run_jobs
+from tradestudy.library.cycles import cycle_values
 from tradestudy.models import (
     Architecture,
     Battery,
@@ -41,12 +43,8 @@ from tradestudy.models import (
     TradeOffScore,
     VehicleBody,
 )
-from tradestudy.services import (
-    architecture_from_spec,
-    cycle_values,
-    risk_summary,
-    trade_off_summary,
-)
+from tradestudy.risk.services import risk_summary, trade_off_summary
+from tradestudy.studies import services as study_services
 
 from . import serializers as s
 
@@ -346,7 +344,7 @@ class RunViewSet(
             )
             if errors:
                 raise ValidationError(errors)
-            return jobs.submit_run(
+            return run_jobs.submit_run(
                 data["architecture"],
                 data["test"],
                 data["strategy"],
@@ -523,7 +521,7 @@ class StudyViewSet(
             study.full_clean()
             study.save()
             study.architectures.set(data["architectures"])
-            jobs.submit_study(study, user=request.user)
+            study_services.submit_study(study, user=request.user)
             return study
 
         return submit_once(request, "studies", submit, self._accepted)

@@ -3,7 +3,7 @@
 The points are Run rows (``sweep``, ``point_index``, ``point_values``) whose frozen spec is
 the point's document, so they go through the same job pipeline, recovery and downloads as any
 run; the sweep's status and progress (the share of points finished) follow from them
-(tradestudy.sweeps.refresh_sweep).
+(tradestudy.sweeps.services.refresh_sweep).
 """
 
 from __future__ import annotations

@@ -10,8 +10,8 @@ from django.core.management.base import BaseCommand, CommandError
 from evstudy.projects.models import Project, default_project
 from simcore.errors import SimcoreInputError
 from simcore.fastsim_import import load_fastsim_yaml
+from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture
-from tradestudy.services import architecture_from_spec
 
 
 class Command(BaseCommand):

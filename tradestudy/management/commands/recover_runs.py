@@ -3,7 +3,7 @@ attempts (see tradestudy.jobs for the rule). Safe to run at any time, e.g. from 
 
 from django.core.management.base import BaseCommand
 
-from tradestudy import jobs
+from tradestudy.jobs import transport
 
 
 class Command(BaseCommand):
@@ -15,7 +15,7 @@ class Command(BaseCommand):
         )
 
     def handle(self, *args, queued: bool, **options):
-        found = jobs.recover_runs(requeue_queued=queued)
+        found = transport.recover_runs(requeue_queued=queued)
         self.stdout.write(
             f"{len(found['requeued'])} requeued, {len(found['failed'])} failed, "
             f"{len(found['dispatched'])} dispatched"

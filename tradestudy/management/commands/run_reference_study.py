@@ -13,7 +13,8 @@ from evstudy.projects.models import default_project
 from requirements_db.models import TestCase
 from requirements_db.services import verify_scenarios, verify_with_reference_runs
 from tradestudy.models import RiskMatrix, Study
-from tradestudy.services import risk_summary, run_study_inline
+from tradestudy.risk.services import risk_summary
+from tradestudy.studies.services import run_study_inline
 
 REFERENCE_STUDIES = ("Reference study", "Strategy comparison, AWD candidates")
 

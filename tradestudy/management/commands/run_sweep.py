@@ -9,7 +9,7 @@ from django.core.management.base import BaseCommand, CommandError
 from django.db.models import ProtectedError
 
 from tradestudy.models import Sweep
-from tradestudy.sweeps import run_sweep_inline
+from tradestudy.sweeps.services import run_sweep_inline
 
 
 class Command(BaseCommand):

@@ -1,10 +1,10 @@
 """The in-process job runner: without REDIS_URL, jobs (runs, validations, calibrations) are
 executed by a daemon thread of the process that submitted them.
 
-It calls the same job function as the Celery task (tradestudy.jobs.process), so the claim,
+It calls the same job function as the Celery task (tradestudy.jobs.claims.process), so the claim,
 the progress and the stored results are the same; only the transport differs. The queue lives
 in memory, so on its first use in a process the runner re-dispatches the runs a stopped
-process left queued or running (tradestudy.jobs.recover_runs).
+process left queued or running (tradestudy.jobs.claims.recover).
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ from collections.abc import Iterable
 from typing import Any
 
 from django.db import close_old_connections, connections
+
+from tradestudy.jobs.claims import process, recover
 
 logger = logging.getLogger(__name__)
 
@@ -43,12 +45,10 @@ class InProcessRunner:
             self._thread.start()
 
     def _loop(self) -> None:
-        from tradestudy import jobs
-
         if not self._recovered:
             self._recovered = True
             try:
-                jobs.recover_runs(requeue_queued=True)
+                recover(self.submit, requeue_queued=True)
             except Exception:  # a recovery problem must not stop new runs from running
                 logger.exception("recovering runs of a previous process failed")
             finally:
@@ -56,7 +56,7 @@ class InProcessRunner:
         while True:
             kind, run_id = self._queue.get()
             try:
-                outcome = jobs.process(run_id, kind)
+                outcome = process(run_id, kind)
                 if outcome.retry_after_s is not None:
                     timer = threading.Timer(
                         outcome.retry_after_s, self.submit, args=([run_id], kind)

@@ -1,15 +1,10 @@
-"""Model validation and calibration as jobs: store a logged drive, check and queue a job, and
-execute a claimed one (the claim protocol is tradestudy.jobs'; the numbers are simcore's).
+"""Calibration as a job: check and queue a calibration, and execute a claimed one.
 
-- A validation runs the architecture's frozen spec on the logged speed trace
-  (simcore.validation.validate) and stores NCCP, r, bias and errors per signal, and the
-  overlays (time, logged, simulated) as one npz.
-- A calibration fits whitelisted spec paths (simcore.parameters.CALIBRATION_PARAMETERS) to
-  logged drives or measured cycle results (simcore.calibration.calibrate) and saves the fit as
-  a new architecture, ``derived_from`` the original, which is never written to.
-
-Submission checks everything it can before a row is written (ValidationError naming the field:
-``log``, ``parameters``, ``bounds``, ``targets``), so a refused request leaves nothing behind.
+A calibration fits whitelisted spec paths (simcore.parameters.CALIBRATION_PARAMETERS) to logged
+drives or measured cycle results (simcore.calibration.calibrate) and saves the fit as a new
+architecture, ``derived_from`` the original, which is never written to. Submission checks
+everything it can before a row is written (ValidationError naming the field: ``parameters``,
+``bounds``, ``targets``), so a refused request leaves nothing behind.
 """
 
 from __future__ import annotations
@@ -24,151 +19,15 @@ from django.utils import timezone
 
 import simcore
 from simcore.calibration import calibrate, parse_target
-from simcore.logdata import AXLE_TORQUES, LOG_SIGNALS, SINGLE_UNIT_TORQUE, LoggedDrive
 from simcore.parameters import CALIBRATION_PARAMETERS, get_value, resolve
-from simcore.validation import validate
-from tradestudy import jobs
-from tradestudy.choices import RunStatus
-from tradestudy.models import Architecture, CalibrationJob, DriveLog, RunSeries, ValidationRun
+from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.jobs import transport
+from tradestudy.jobs.claims import Claim, error_text, finish, report_progress
+from tradestudy.jobs.kinds import JobKind, register
+from tradestudy.models import Architecture, CalibrationJob, DriveLog
+from tradestudy.validation.services import check_log_fits, user_or_none
 
 MAX_NFEV_LIMIT = 500
-
-
-def _user(user: Any) -> Any:
-    return user if getattr(user, "is_authenticated", False) else None
-
-
-# ---------------------------------------------------------------------------------------------
-# Logged drives
-
-
-def store_drive_log(
-    log: LoggedDrive,
-    *,
-    architecture: Architecture | None = None,
-    description: str = "",
-    file_name: str = "",
-    user: Any = None,
-    project: Any = None,
-) -> DriveLog:
-    """Save a parsed logged drive (simcore.logdata.parse_log_csv) compactly, in ``project``
-    (a Project or an id; default the architecture's, else the default project)."""
-    if project is None and architecture is not None:
-        project = architecture.project_id
-    extra = {}
-    if project is not None:
-        extra["project_id"] = getattr(project, "pk", project)
-    row = DriveLog.from_logged_drive(
-        log,
-        **extra,
-        architecture=architecture,
-        description=description,
-        file_name=file_name[:255],
-        uploaded_by=_user(user),
-    )
-    row.full_clean(exclude=["architecture", "uploaded_by"])
-    row.save()
-    return row
-
-
-def check_log_fits(document: dict, log: DriveLog, field: str = "log") -> None:
-    """Refuse a log whose torque signals name a drive unit the architecture does not have
-    (simcore would fail the job with the same reason; this says it before queueing)."""
-    axles = [unit.get("axle") for unit in document.get("drive_units", [])]
-    for signal in log.signals:
-        if signal == SINGLE_UNIT_TORQUE and len(axles) != 1:
-            raise ValidationError(
-                {
-                    field: f"{log.name}: motor_torque_nm is for a vehicle with one drive unit; "
-                    f"this one has {len(axles)} (log motor_torque_front_nm and "
-                    "motor_torque_rear_nm)"
-                }
-            )
-        if signal in AXLE_TORQUES and signal.split("_")[2] not in axles:
-            raise ValidationError(
-                {field: f"{log.name}: {signal} logged but the vehicle has no such drive unit"}
-            )
-    if not log.signals:
-        raise ValidationError(
-            {field: f"{log.name} logs no signal to compare (one of {', '.join(LOG_SIGNALS)})"}
-        )
-
-
-# ---------------------------------------------------------------------------------------------
-# Validation
-
-
-def submit_validation(
-    architecture: Architecture,
-    log: DriveLog,
-    strategy: str = "",
-    regen: bool | None = None,
-    resample_s: float | None = None,
-    *,
-    user: Any = None,
-) -> ValidationRun:
-    """Queue a validation of ``architecture`` on ``log``; dispatched once the transaction
-    commits."""
-    document = architecture.to_spec()
-    check_log_fits(document, log)
-    if resample_s is not None and not (math.isfinite(resample_s) and resample_s > 0):
-        raise ValidationError({"resample_s": "must be a number > 0"})
-    job = ValidationRun(
-        architecture=architecture,
-        log=log,
-        strategy=strategy,
-        regen=regen,
-        resample_s=resample_s,
-        spec=document,
-        simcore_version=jobs.simcore_version(),
-        created_by=_user(user),
-    )
-    job.full_clean(exclude=["architecture", "log", "created_by"])
-    job.save()
-    transaction.on_commit(lambda: jobs.dispatch([job.id], "validation"))
-    return job
-
-
-def execute_validation(claim: jobs.Claim) -> bool:
-    """Validate a claimed job and store its figures and overlays; False if the claim was lost."""
-    job = ValidationRun.objects.select_related("log").get(id=claim.run_id)
-    try:
-        result = validate(
-            job.spec, job.log.logged_drive(), job.strategy or None, job.regen, job.resample_s
-        )
-    except Exception as exc:
-        return finish(ValidationRun, claim, error=_error_text(exc))
-    arrays = {"time_s": result.time_s}
-    for name, comparison in result.signals.items():
-        arrays[f"{name}.logged"] = comparison.logged
-        arrays[f"{name}.simulated"] = comparison.simulated
-    return finish(
-        ValidationRun,
-        claim,
-        results=result.to_dict(overlays=False),
-        overlay_names=list(arrays),
-        overlays=RunSeries.pack(arrays),
-    )
-
-
-def overlay_table(job: ValidationRun) -> tuple[list[str], list[list[float]]]:
-    """The overlays as CSV columns and rows: time_s, then each signal logged and simulated."""
-    arrays = job.overlay_arrays()
-    columns = list(arrays)
-    rows = [
-        [_shown(name, float(arrays[name][k])) for name in columns]
-        for k in range(len(arrays.get("time_s", [])))
-    ]
-    return columns, rows
-
-
-def _shown(name: str, value: float) -> float:
-    # float32 values printed to the 7 digits they hold
-    return value if name == "time_s" else float(f"{value:.7g}")
-
-
-# ---------------------------------------------------------------------------------------------
-# Calibration
 
 
 def _number(value: Any) -> bool:
@@ -306,12 +165,12 @@ def submit_calibration(
         max_nfev=max_nfev,
         name=name,
         spec=document,
-        simcore_version=jobs.simcore_version(),
-        created_by=_user(user),
+        simcore_version=simcore.__version__,
+        created_by=user_or_none(user),
     )
     job.full_clean(exclude=["architecture", "created_by", "calibrated_architecture"])
     job.save()
-    transaction.on_commit(lambda: jobs.dispatch([job.id], "calibration"))
+    transaction.on_commit(lambda: transport.dispatch([job.id], "calibration"))
     return job
 
 
@@ -346,7 +205,7 @@ def calibrated_name(
     return name
 
 
-def execute_calibration(claim: jobs.Claim) -> bool:
+def execute_calibration(claim: Claim) -> bool:
     """Fit a claimed calibration; on success save the new architecture in the same transaction
     as the job's results. False if the claim was lost."""
     job = CalibrationJob.objects.select_related("architecture").get(id=claim.run_id)
@@ -360,14 +219,12 @@ def execute_calibration(claim: jobs.Claim) -> bool:
             regen=job.regen,
             max_nfev=job.max_nfev,
             date=timezone.localdate(),
-            on_progress=lambda percent: jobs.report_progress(claim, percent, CalibrationJob),
+            on_progress=lambda percent: report_progress(claim, percent, CalibrationJob),
         )
     except Exception as exc:
-        return finish(CalibrationJob, claim, error=_error_text(exc))
+        return finish(CalibrationJob, claim, error=error_text(exc))
 
     def save_version() -> dict:
-        from tradestudy.services import architecture_from_spec
-
         document = dict(result.document)
         document["name"] = calibrated_name(
             job.architecture.name,
@@ -391,58 +248,4 @@ def execute_calibration(claim: jobs.Claim) -> bool:
         return finish(CalibrationJob, claim, error=f"the fitted architecture is refused: {exc}")
 
 
-# ---------------------------------------------------------------------------------------------
-# Finishing a claimed job
-
-
-def _error_text(exc: Exception) -> str:
-    from celery.exceptions import SoftTimeLimitExceeded
-    from django.conf import settings
-
-    if isinstance(exc, simcore.SimcoreInputError):
-        return str(exc)
-    if isinstance(exc, SoftTimeLimitExceeded):
-        return f"time limit of {settings.SIMULATION_TIME_LIMIT_S} s exceeded"
-    # a simcore bug must fail this job, not the worker
-    return f"{exc.__class__.__name__}: {exc}"
-
-
-def finish(
-    model: type,
-    claim: jobs.Claim,
-    *,
-    error: str = "",
-    results: dict | None = None,
-    on_success: Any = None,
-    **fields: Any,
-) -> bool:
-    """Store the outcome of the attempt holding ``claim``, all or nothing.
-
-    ``on_success()`` runs inside the transaction, after the claim is confirmed, and returns
-    more fields to store (a calibration's new architecture), so a lost claim creates nothing.
-    """
-    now = timezone.now()
-    with transaction.atomic():
-        row = (
-            model.objects.select_for_update()
-            .filter(id=claim.run_id, claim_token=claim.token, status=RunStatus.RUNNING)
-            .values("started_at")
-            .first()
-        )
-        if row is None:
-            return False
-        if error:
-            values = {"status": RunStatus.FAILED, "results": None}
-        else:
-            values = {"status": RunStatus.SUCCEEDED, "results": results, **fields}
-            if on_success is not None:
-                values.update(on_success())
-        started = row["started_at"] or now
-        model.objects.filter(id=claim.run_id).update(
-            error=error,
-            progress=100,
-            finished_at=now,
-            wall_time_s=(now - started).total_seconds(),
-            **values,
-        )
-    return True
+register(JobKind("calibration", CalibrationJob, execute_calibration))

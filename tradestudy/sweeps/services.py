@@ -17,15 +17,20 @@ from typing import Any
 from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.db.models import Count, Max, Min, Q
+from django.dispatch import receiver
 from django.utils import timezone
 
 import simcore
 from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
-from simcore.sweep import SENSES, expand, load_sweep, pareto_front, sweep_axis
-from tradestudy import jobs
+from simcore.parameters import SWEEP_PARAMETERS, resolve
+from simcore.sweep import SENSES, SweepAxis, expand, load_sweep, pareto_front, sweep_axis
 from tradestudy.choices import RunStatus, test_names
+from tradestudy.jobs import claims, transport
+from tradestudy.jobs import runs as run_jobs
+from tradestudy.jobs.runs import run_finished
 from tradestudy.models import Architecture, Run, Sweep
+from tradestudy.studies import services as study_services
 
 # One request creates every run of a sweep; this bounds what one request may ask for.
 MAX_SWEEP_RUNS = 5000
@@ -135,9 +140,6 @@ def define_sweep(
 
 
 def _resolved(document: dict, axes: list) -> list:
-    from simcore.parameters import SWEEP_PARAMETERS, resolve
-    from simcore.sweep import SweepAxis
-
     return [SweepAxis(resolve(a.path, document, SWEEP_PARAMETERS).path, a.values) for a in axes]
 
 
@@ -150,7 +152,7 @@ def queue_sweep(sweep: Sweep, *, user: Any = None) -> list[Run]:
     document = sweep.architecture.to_spec()
     axes = [sweep_axis(p["path"], p["values"]) for p in sweep.parameters]
     points = expand(document, axes)
-    version = jobs.simcore_version()
+    version = simcore.__version__
     creator = user if getattr(user, "is_authenticated", False) else sweep.created_by
     runs = [
         Run(
@@ -188,7 +190,7 @@ def submit_sweep(sweep: Sweep, *, user: Any = None) -> list[Run]:
     runs = queue_sweep(sweep, user=user)
     ids = [run.id for run in runs]
     if ids:
-        transaction.on_commit(lambda: jobs.dispatch(ids))
+        transaction.on_commit(lambda: transport.dispatch(ids))
     return runs
 
 
@@ -197,7 +199,7 @@ def run_sweep_inline(sweep: Sweep) -> tuple[int, int]:
     runs = queue_sweep(sweep)
     failed = 0
     for run in runs:
-        failed += jobs.execute_run(run.id).status == RunStatus.FAILED
+        failed += run_jobs.execute_run(run.id).status == RunStatus.FAILED
     return len(runs), failed
 
 
@@ -212,12 +214,12 @@ def refresh_sweep(sweep_id: int | None) -> None:
             return
         runs = Run.objects.filter(sweep_id=sweep_id)
         counts = {row["status"]: row["n"] for row in runs.values("status").annotate(n=Count("id"))}
-        open_ = Count("id", filter=~Q(status__in=jobs.FINISHED))
+        open_ = Count("id", filter=~Q(status__in=claims.FINISHED))
         done = runs.values("point_index").annotate(open=open_).filter(open=0).count()
         times = runs.aggregate(started=Min("started_at"), finished=Max("finished_at"), open=open_)
         points = sweep["points"] or 0
         Sweep.objects.filter(pk=sweep_id).update(
-            status=jobs.study_status(counts),
+            status=study_services.study_status(counts),
             progress=100 * done // points if points else 100,
             started_at=times["started"],
             finished_at=times["finished"] if not times["open"] else None,
@@ -231,7 +233,7 @@ def refresh_sweep(sweep_id: int | None) -> None:
 def _point_status(statuses: list[str]) -> str:
     if all(s == RunStatus.SUCCEEDED for s in statuses):
         return RunStatus.SUCCEEDED
-    if all(s in jobs.FINISHED for s in statuses):
+    if all(s in claims.FINISHED for s in statuses):
         return RunStatus.FAILED
     return RunStatus.RUNNING if any(s != RunStatus.QUEUED for s in statuses) else RunStatus.QUEUED
 
@@ -348,3 +350,8 @@ def load_sweep_file(path: str | Path) -> tuple[Sweep, bool]:
         },
     )
     return sweep, created or changed
+
+
+@receiver(run_finished)
+def _refresh_on_run_finished(sender, row: dict, **kwargs) -> None:
+    refresh_sweep(row.get("sweep_id"))

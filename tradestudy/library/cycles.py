@@ -1,0 +1,42 @@
+"""The drive-cycle library: the shipped cycles' rows, and the values of a row from a CSV or a
+simcore cycle."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from evstudy.sync import sync_row
+from simcore.cycles import BUILTIN_CYCLES, Cycle, load_cycle_csv
+from tradestudy.choices import CycleSource
+from tradestudy.models import (
+    DriveCycle,
+)
+
+CYCLE_NAMES = {filename: name for name, filename in BUILTIN_CYCLES.items()}
+
+
+def cycle_values_from_csv(path: str | Path) -> dict[str, Any]:
+    """Time, speed and grade series of a cycle CSV, read by simcore (CycleError names the line)."""
+    return cycle_values(load_cycle_csv(path))
+
+
+def cycle_values(cycle: Cycle) -> dict[str, Any]:
+    """A DriveCycle's time, speed and grade series from a simcore cycle."""
+    grade = cycle.grade.tolist()
+    return {
+        "time_s": cycle.time_s.tolist(),
+        "speed_mps": cycle.speed_mps.tolist(),
+        # A cycle without a grade column comes back as zeros; store that as "no grade".
+        "grade": grade if any(g != 0 for g in grade) else None,
+    }
+
+
+def load_builtin_cycle(path: str | Path) -> tuple[DriveCycle, bool, bool]:
+    """Create or update a shipped cycle from its CSV; named as simcore names it (udds...)."""
+    path = Path(path)
+    name = CYCLE_NAMES.get(path.name, path.stem)
+    values = cycle_values_from_csv(path)
+    values["source"] = CycleSource.BUILTIN
+    values["description"] = f"shipped with the project ({path.name})"
+    return sync_row(DriveCycle, {"name": name}, values)
