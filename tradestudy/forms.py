@@ -1,166 +1,81 @@
-"""Forms of the trade-study pages; errors are reported on the field at fault."""
+"""Forms of the validation, sweep, calibration and FASTSim import pages; every error is reported
+on the field at fault (a logged drive's bad line on the file field, a parameter the vehicle
+lacks on that parameter's field)."""
 
 from __future__ import annotations
 
 from django import forms
 from django.core.exceptions import ValidationError
-from django.forms.models import construct_instance
 
-from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
-from evstudy.projects.models import unique_in_project
-from simcore.spec import SCHEMA
-from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
-from tradestudy.comparison import TRACE_CYCLES
-from tradestudy.models import Architecture, Study
+from evstudy.projects import access
+from evstudy.projects.forms import scope, with_project
+from simcore.logdata import LogDataError, parse_log_csv
+from tradestudy.choices import STRATEGY_FORM_CHOICES
+from tradestudy.models import Architecture
 
-REGEN_CHOICES = [("on", "regen on"), ("off", "regen off")]
-
-
-class CompareForm(forms.Form):
-    architectures = forms.ModelMultipleChoiceField(
-        queryset=Architecture.objects.order_by("name"),
-        widget=forms.CheckboxSelectMultiple,
-        help_text="choose 2 to 5",
-    )
-    cycle = forms.ChoiceField(
-        choices=[(c, c.upper()) for c in TRACE_CYCLES],
-        initial="udds",
-        required=False,
-        help_text="drive cycle of the speed, torque and SoC traces",
-    )
-
-    def __init__(self, *args, user, **kwargs):
-        super().__init__(*args, **kwargs)
-        field = self.fields["architectures"]
-        field.queryset = field.queryset.select_related("project")
-        scope(field, user, act=False, label=with_project(str, user))
-
-    def clean_architectures(self):
-        chosen = self.cleaned_data["architectures"]
-        if not 2 <= len(chosen) <= 5:
-            raise ValidationError(f"choose 2 to 5 architectures (got {len(chosen)})")
-        return chosen
-
-    def clean_cycle(self):
-        return self.cleaned_data.get("cycle") or "udds"
+MAX_UPLOAD_BYTES = 20 * 1024 * 1024
+STRATEGY_OR_SPEC = [("", "the spec's own"), *STRATEGY_FORM_CHOICES]
+REGEN_OR_SPEC = [("", "the spec's own"), ("on", "on"), ("off", "off")]
 
 
-LIBRARY_FIELDS = ("body", "battery", "front_drive_unit", "rear_drive_unit")
+def parameter_choices(whitelist: tuple[str, ...]) -> list[tuple[str, str]]:
+    """The whitelist with each drive-unit parameter spelled out per axle."""
+    out = []
+    for path in whitelist:
+        if path.startswith("drive_units[*]."):
+            rest = path.removeprefix("drive_units[*].")
+            out += [(f"drive_units[{axle}].{rest}", f"{axle} unit: {rest}") for axle in AXLES]
+        else:
+            out.append((path, path))
+    return out
 
 
-class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
-    """A new architecture from library rows (the shared library's and its project's); the
-    model's validation (simcore's parse_spec included) reports on the field at fault."""
+AXLES = ("front", "rear")
 
-    strategy = forms.ChoiceField(
-        choices=STRATEGY_FORM_CHOICES,
-        initial=SCHEMA["controller"].children["strategy"].default,
-        help_text="torque-distribution strategy",
-    )
-    regen = forms.BooleanField(required=False, initial=True, label="Regenerative braking")
-    tests = forms.MultipleChoiceField(
-        choices=TEST_CHOICES,
-        required=False,
-        widget=forms.CheckboxSelectMultiple,
-        label="Run these tests now",
-        help_text="submits a study for the new architecture",
-    )
 
-    class Meta:
-        model = Architecture
-        fields = ["name", "body", "battery", "front_drive_unit", "rear_drive_unit"]
+def regen_value(raw: str) -> bool | None:
+    return {"on": True, "off": False}.get(raw or "")
+
+
+def read_text(upload, field_label: str = "file") -> str:
+    """The text of an uploaded file (UTF-8, a BOM allowed)."""
+    if upload.size > MAX_UPLOAD_BYTES:
+        raise ValidationError(f"larger than {MAX_UPLOAD_BYTES // 2**20} MiB")
+    try:
+        text = upload.read().decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ValidationError(f"the {field_label} must be UTF-8 text") from None
+    if "\x00" in text:
+        raise ValidationError(f"the {field_label} must not contain NUL characters")
+    return text
+
+
+def parse_log_upload(upload, name: str = ""):
+    """The uploaded CSV as a LoggedDrive; ValidationError saying the line at fault."""
+    text = read_text(upload)
+    try:
+        return parse_log_csv(text, name=name or upload.name or "log")
+    except LogDataError as exc:
+        raise ValidationError(str(exc)) from None
+
+
+def architecture_queryset():
+    return Architecture.objects.order_by("name").select_related("project")
+
+
+class ArchitectureJobForm(forms.Form):
+    """A form that submits a job on an architecture: it offers the architectures of the
+    projects where the user is an editor; one of a project where the user is a viewer is
+    refused with a 403 (PermissionDenied out of is_valid())."""
+
+    action = "submitting it"
 
     def __init__(self, *args, user, **kwargs):
         super().__init__(*args, **kwargs)
-        self.fields["battery"].required = True
-        self.fields["front_drive_unit"].help_text = "optional; at least one drive unit"
-        self.fields["rear_drive_unit"].help_text = "optional; at least one drive unit"
-        for name in LIBRARY_FIELDS:
-            field = self.fields[name]
-            field.queryset = field.queryset.select_related("project")
-            scope(field, user, act=False, label=with_project(str, user))
-        self.setup_project(user)
+        self.user = user
+        scope(self.fields["architecture"], user, label=with_project(str, user))
 
-    def clean(self):
-        cleaned = super().clean()
-        project = self.clean_project_choice()
-        if project is not None:
-            self.instance.project = project
-            self.same_project_errors(project, {f: cleaned.get(f) for f in LIBRARY_FIELDS})
-        if not cleaned.get("front_drive_unit") and not cleaned.get("rear_drive_unit"):
-            message = "choose a front or a rear drive unit (or both)"
-            self.add_error("front_drive_unit", message)
-            self.add_error("rear_drive_unit", message)
-        # The controller is not a form field; the model's clean validates the whole document.
-        self.instance.controller = {
-            "strategy": cleaned.get("strategy") or "FR",
-            "regen": bool(cleaned.get("regen")),
-        }
-        return cleaned
-
-    def _post_clean(self):
-        if not self.has_error("front_drive_unit"):
-            super()._post_clean()
-            return
-        # clean() has reported the missing drive unit; the model's clean would say it again,
-        # so check only what else the row must satisfy (a name unique in its project).
-        construct_instance(self, self.instance, self._meta.fields, self._meta.exclude)
-        try:
-            unique_in_project(self.instance, "name")
-        except ValidationError as exc:
-            self._update_errors(exc)
-
-
-class StudyForm(ProjectChoiceMixin, forms.ModelForm):
-    """A new study of architectures of one project; left blank, the project is theirs."""
-
-    project_help = "blank: the project of the architectures"
-
-    architectures = forms.ModelMultipleChoiceField(
-        queryset=Architecture.objects.order_by("name").select_related("project"),
-        widget=forms.CheckboxSelectMultiple,
-    )
-    tests = forms.MultipleChoiceField(choices=TEST_CHOICES, widget=forms.CheckboxSelectMultiple)
-    strategies = forms.MultipleChoiceField(
-        choices=STRATEGY_FORM_CHOICES,
-        required=False,
-        widget=forms.CheckboxSelectMultiple,
-        help_text="none: each spec's own strategy",
-    )
-    regen = forms.MultipleChoiceField(
-        choices=REGEN_CHOICES,
-        required=False,
-        widget=forms.CheckboxSelectMultiple,
-        help_text="none: each spec's own setting",
-    )
-
-    class Meta:
-        model = Study
-        fields = ["name", "description", "architectures"]
-        widgets = {"description": forms.Textarea(attrs={"rows": 2})}
-
-    def __init__(self, *args, user, **kwargs):
-        super().__init__(*args, **kwargs)
-        scope(self.fields["architectures"], user, label=with_project(str, user))
-        self.setup_project(user)
-
-    def clean(self):
-        cleaned = super().clean()
-        architectures = list(cleaned.get("architectures") or [])
-        project = self.clean_project_choice(related=architectures)
-        if project is not None:
-            self.instance.project = project
-            self.same_project_errors(project, {"architectures": architectures})
-        self.instance.tests = list(cleaned.get("tests") or [])
-        self.instance.strategies = list(cleaned.get("strategies") or [])
-        order = [value for value, _ in REGEN_CHOICES]
-        self.instance.regen_options = [
-            value == "on" for value in order if value in (cleaned.get("regen") or [])
-        ]
-        return cleaned
-
-
-class RunMissingForm(forms.Form):
-    """The architectures of a comparison (the view answers 404 for one the user cannot see)."""
-
-    architectures = forms.ModelMultipleChoiceField(queryset=Architecture.objects.all())
+    def clean_architecture(self):
+        architecture = self.cleaned_data["architecture"]
+        access.require_object(self.user, architecture, access.WRITE, self.action)
+        return architecture

@@ -2,42 +2,51 @@
 
 from django.urls import path
 
-from . import analysis_views, cycle_views, views
+from tradestudy.architectures import views as architecture_views
+from tradestudy.calibration import views as calibration_views
+from tradestudy.jobs import views as run_views
+from tradestudy.library import views as library_views
+from tradestudy.risk import views as risk_views
+from tradestudy.studies import views as study_views
+from tradestudy.sweeps import views as sweep_views
+from tradestudy.validation import views as validation_views
 
 app_name = "tradestudy"
 
 urlpatterns = [
-    path("architectures/compare/", views.compare, name="compare"),
-    path("architectures/compare/run-missing/", views.run_missing, name="run-missing"),
-    path("architectures/new/", views.architecture_new, name="architecture-new"),
-    path("studies/", views.study_list, name="study-list"),
-    path("studies/new/", views.study_new, name="study-new"),
-    path("studies/<uuid:uuid>/", views.study_detail, name="study-detail"),
-    path("runs/<uuid:pk>/", views.run_detail, name="run-detail"),
-    path("risk/", views.risk_list, name="risk-list"),
-    path("risk/<int:pk>/", views.risk_detail, name="risk-detail"),
-    path("trade-off/<int:pk>/", views.trade_off_detail, name="trade-off-detail"),
+    path("architectures/compare/", architecture_views.compare, name="compare"),
+    path("architectures/compare/run-missing/", architecture_views.run_missing, name="run-missing"),
+    path("architectures/new/", architecture_views.architecture_new, name="architecture-new"),
+    path("studies/", study_views.study_list, name="study-list"),
+    path("studies/new/", study_views.study_new, name="study-new"),
+    path("studies/<uuid:uuid>/", study_views.study_detail, name="study-detail"),
+    path("runs/<uuid:pk>/", run_views.run_detail, name="run-detail"),
+    path("risk/", risk_views.risk_list, name="risk-list"),
+    path("risk/<int:pk>/", risk_views.risk_detail, name="risk-detail"),
+    path("trade-off/<int:pk>/", risk_views.trade_off_detail, name="trade-off-detail"),
     path(
         "architectures/import-fastsim/",
-        analysis_views.architecture_import_fastsim,
+        architecture_views.architecture_import_fastsim,
         name="architecture-import-fastsim",
     ),
-    path("cycles/", cycle_views.cycle_list, name="cycle-list"),
-    path("cycles/<int:pk>/", cycle_views.cycle_detail, name="cycle-detail"),
-    path("cycles/<int:pk>/run/", cycle_views.cycle_run, name="cycle-run"),
-    path("validations/", analysis_views.validation_list, name="validation-list"),
-    path("validations/new/", analysis_views.validation_new, name="validation-new"),
-    path("validations/<uuid:pk>/", analysis_views.validation_detail, name="validation-detail"),
+    path("cycles/", library_views.cycle_list, name="cycle-list"),
+    path("cycles/<int:pk>/", library_views.cycle_detail, name="cycle-detail"),
+    path("cycles/<int:pk>/run/", library_views.cycle_run, name="cycle-run"),
+    path("validations/", validation_views.validation_list, name="validation-list"),
+    path("validations/new/", validation_views.validation_new, name="validation-new"),
+    path("validations/<uuid:pk>/", validation_views.validation_detail, name="validation-detail"),
     path(
         "validations/<uuid:pk>/attach/",
-        analysis_views.validation_attach,
+        validation_views.validation_attach,
         name="validation-attach",
     ),
-    path("sweeps/", analysis_views.sweep_list, name="sweep-list"),
-    path("sweeps/new/", analysis_views.sweep_new, name="sweep-new"),
-    path("sweeps/<uuid:uuid>/", analysis_views.sweep_detail, name="sweep-detail"),
-    path("sweeps/<uuid:uuid>/submit/", analysis_views.sweep_submit, name="sweep-submit"),
-    path("calibrations/", analysis_views.calibration_list, name="calibration-list"),
-    path("calibrations/new/", analysis_views.calibration_new, name="calibration-new"),
-    path("calibrations/<uuid:pk>/", analysis_views.calibration_detail, name="calibration-detail"),
+    path("sweeps/", sweep_views.sweep_list, name="sweep-list"),
+    path("sweeps/new/", sweep_views.sweep_new, name="sweep-new"),
+    path("sweeps/<uuid:uuid>/", sweep_views.sweep_detail, name="sweep-detail"),
+    path("sweeps/<uuid:uuid>/submit/", sweep_views.sweep_submit, name="sweep-submit"),
+    path("calibrations/", calibration_views.calibration_list, name="calibration-list"),
+    path("calibrations/new/", calibration_views.calibration_new, name="calibration-new"),
+    path(
+        "calibrations/<uuid:pk>/", calibration_views.calibration_detail, name="calibration-detail"
+    ),
 ]

@@ -6,8 +6,7 @@ from rest_framework.routers import DefaultRouter
 
 from evstudy.projects.api import ROUTES as PROJECT_ROUTES
 from requirements_db.api.views import ROUTES as REQUIREMENT_ROUTES
-from tradestudy.api.analysis import ROUTES as ANALYSIS_ROUTES
-from tradestudy.api.views import ROUTES as TRADESTUDY_ROUTES
+from tradestudy.api.routes import ROUTES as TRADESTUDY_ROUTES
 
 app_name = "api"
 
@@ -15,7 +14,6 @@ router = DefaultRouter()
 for prefix, viewset, basename in (
     *PROJECT_ROUTES,
     *TRADESTUDY_ROUTES,
-    *ANALYSIS_ROUTES,
     *REQUIREMENT_ROUTES,
 ):
     router.register(prefix, viewset, basename=basename)

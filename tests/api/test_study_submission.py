@@ -66,12 +66,12 @@ def test_it_refuses_a_study_too_large_for_one_request(api, architecture, no_disp
         "strategies": ["FR", "TA", "PO"],
         "regen": [True, False],
     }
-    from tradestudy.api import serializers
+    from tradestudy.studies import api as studies_api
 
-    serializers.MAX_RUNS_PER_STUDY, saved = 5, serializers.MAX_RUNS_PER_STUDY
+    studies_api.MAX_RUNS_PER_STUDY, saved = 5, studies_api.MAX_RUNS_PER_STUDY
     try:
         response = api.post("/api/v1/studies/", body, format="json")
     finally:
-        serializers.MAX_RUNS_PER_STUDY = saved
+        studies_api.MAX_RUNS_PER_STUDY = saved
     assert response.status_code == 400
     assert response.json() == {"non_field_errors": ["6 runs; at most 5 per study"]}

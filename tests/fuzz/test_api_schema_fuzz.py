@@ -79,7 +79,7 @@ def existing_ids(django_db_setup, django_db_blocker):
 
 def _routes():
     from requirements_db.api.views import ROUTES as REQUIREMENT_ROUTES
-    from tradestudy.api.views import ROUTES as TRADESTUDY_ROUTES
+    from tradestudy.library.api import ROUTES as TRADESTUDY_ROUTES
 
     return [*TRADESTUDY_ROUTES, *REQUIREMENT_ROUTES]
 

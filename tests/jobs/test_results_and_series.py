@@ -9,8 +9,8 @@ import simcore
 from simcore import procedures
 from simcore.cycles import builtin_cycle
 from simcore.result import SERIES, STEP_SERIES
-from tradestudy.api.views import flatten
 from tradestudy.jobs import runs as run_jobs
+from tradestudy.jobs.api import flatten
 from tradestudy.models import RunSeries
 
 pytestmark = pytest.mark.django_db

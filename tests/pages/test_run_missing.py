@@ -35,7 +35,7 @@ def test_it_submits_the_missing_runs_as_one_study(client, two, no_dispatch):
 
 
 def test_it_submits_nothing_when_nothing_is_missing(client, two, monkeypatch):
-    from tradestudy import views
+    from tradestudy.architectures import views
 
     monkeypatch.setattr(views, "missing_combinations", lambda table: [])
     client.force_login(join(get_user_model().objects.create_user("member")))

@@ -1,1 +1,2 @@
-"""REST API of the tradestudy app: library, architectures, studies, runs, risk, trade-off."""
+"""The tradestudy API: each feature's serializers and viewsets live in ``<feature>/api.py``;
+:mod:`tradestudy.api.common` holds what they share, :mod:`tradestudy.api.routes` lists them."""

@@ -12,8 +12,8 @@ from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
 from simcore.units import MPS_TO_MPH
 from tradestudy.choices import CYCLE_TEST
-from tradestudy.cycle_forms import CycleRunForm, CycleUploadForm
 from tradestudy.jobs import runs as run_jobs
+from tradestudy.library.forms import CycleRunForm, CycleUploadForm
 from tradestudy.models import DriveCycle, Run
 
 

@@ -10,7 +10,7 @@ from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
 from simcore.cycles import parse_cycle_csv
 from simcore.errors import CycleError
-from tradestudy.analysis_forms import (
+from tradestudy.forms import (
     REGEN_OR_SPEC,
     STRATEGY_OR_SPEC,
     ArchitectureJobForm,

@@ -1,0 +1,74 @@
+"""The study pages: the list, a new study, a study with its runs' live progress."""
+
+from __future__ import annotations
+
+from django.contrib.auth.decorators import login_required
+from django.db import transaction
+from django.shortcuts import get_object_or_404, redirect, render
+from django.urls import reverse
+
+from evstudy.projects import access
+from evstudy.web.roles import editor_somewhere
+from tradestudy.architectures.views import compare_url
+from tradestudy.choices import RunStatus
+from tradestudy.models import Study
+from tradestudy.studies import services as study_services
+from tradestudy.studies.forms import StudyForm
+
+
+@login_required
+def study_list(request):
+    studies = (
+        access.visible(Study.objects.all(), request.user)
+        .order_by("-created_at")
+        .select_related("project")
+        .prefetch_related("architectures")
+    )
+    return render(request, "tradestudy/study_list.html", {"studies": studies})
+
+
+@login_required
+@editor_somewhere
+def study_new(request):
+    if request.method == "POST":
+        form = StudyForm(request.POST, user=request.user)
+        if form.is_valid():
+            with transaction.atomic():
+                study = form.save(commit=False)
+                study.created_by = request.user
+                study.save()
+                form.save_m2m()
+                study_services.submit_study(study, user=request.user)
+            return redirect("tradestudy:study-detail", study.uuid)
+    else:
+        form = StudyForm(
+            initial={"architectures": request.GET.getlist("architectures")}, user=request.user
+        )
+    return render(request, "tradestudy/study_form.html", {"form": form})
+
+
+@login_required
+def study_detail(request, uuid):
+    study = get_object_or_404(
+        access.visible(Study.objects.select_related("project"), request.user), uuid=uuid
+    )
+    runs = list(
+        study.runs.select_related("architecture")
+        .defer("spec", "results")
+        .order_by("architecture__name", "test", "strategy", "regen")
+    )
+    counts = {status: 0 for status in RunStatus.values}
+    for run in runs:
+        counts[run.status] += 1
+    architectures = list(study.architectures.order_by("name"))
+    return render(
+        request,
+        "tradestudy/study_detail.html",
+        {
+            "study": study,
+            "runs": runs,
+            "counts": counts,
+            "api_url": reverse("api:study-detail", args=[study.uuid]),
+            "compare_url": compare_url(architectures) if 2 <= len(architectures) <= 5 else "",
+        },
+    )

@@ -1,0 +1,229 @@
+"""The sweep pages: the list, a new sweep, a sweep's table, charts and Pareto front."""
+
+from __future__ import annotations
+
+from django.contrib import messages
+from django.contrib.auth.decorators import login_required
+from django.core.exceptions import ValidationError
+from django.db import transaction
+from django.shortcuts import get_object_or_404, redirect, render
+from django.urls import reverse
+from django.views.decorators.http import require_POST
+
+from evstudy.projects import access
+from evstudy.web.roles import editor_somewhere, may_edit
+from tradestudy.choices import RunStatus
+from tradestudy.models import Sweep
+from tradestudy.pages import apply_errors
+from tradestudy.sweeps import services as sweep_services
+from tradestudy.sweeps.forms import SweepForm
+
+
+@login_required
+def sweep_list(request):
+    rows = Sweep.objects.select_related("architecture__project").only(
+        "uuid",
+        "name",
+        "architecture__name",
+        "architecture__project__name",
+        "parameters",
+        "tests",
+        "status",
+        "progress",
+        "points",
+        "submitted_at",
+        "created_at",
+    )
+    rows = access.visible(rows, request.user)
+    return render(request, "tradestudy/sweep_list.html", {"sweeps": rows})
+
+
+@login_required
+@editor_somewhere
+def sweep_new(request):
+    form = SweepForm(
+        request.POST or None,
+        initial={"architecture": request.GET.get("architecture")},
+        user=request.user,
+    )
+    if request.method == "POST" and form.is_valid():
+        data = form.cleaned_data
+        try:
+            with transaction.atomic():
+                sweep = sweep_services.define_sweep(
+                    data["architecture"],
+                    data["parameters"],
+                    list(data["tests"]),
+                    name=data["name"],
+                    strategy=data["strategy"],
+                    regen=data["regen"],
+                    objectives=data["objectives"],
+                    description=data["description"],
+                    user=request.user,
+                )
+                sweep_services.submit_sweep(sweep, user=request.user)
+        except ValidationError as exc:
+            apply_errors(
+                form, exc, {"parameters": "parameter_1", "objectives": "objective_1"}, "name"
+            )
+        else:
+            return redirect("tradestudy:sweep-detail", sweep.uuid)
+    status = 400 if request.method == "POST" else 200
+    return render(request, "tradestudy/sweep_form.html", {"form": form}, status=status)
+
+
+def _figure_key(flat_keys: list[str], figure: str) -> str | None:
+    if figure in flat_keys:
+        return figure
+    matches = [k for k in flat_keys if k.split(".", 1)[1] == figure]
+    return matches[0] if matches else None
+
+
+def sweep_charts(sweep: Sweep, table: dict) -> list[dict]:
+    """Each figure against the first parameter (a line per value of the second, if any), and
+    the Pareto front of the two objectives."""
+    columns, rows = table["columns"], table["rows"]
+    paths = [p["path"] for p in sweep.parameters]
+    at = {name: i for i, name in enumerate(columns)}
+    done = [r for r in rows if r[at["status"]] == RunStatus.SUCCEEDED]
+    if not done:
+        return []
+    figure_columns = [
+        c
+        for c in columns[len(paths) + 3 : -1]
+        if all(isinstance(r[at[c]], (int, float)) and not isinstance(r[at[c]], bool) for r in done)
+    ]
+    charts = []
+    groups: list[tuple[str, list]] = [("", done)]
+    if len(paths) == 2:
+        seconds = list(dict.fromkeys(r[at[paths[1]]] for r in done))
+        groups = [
+            (f"{paths[1]} = {v:g}", [r for r in done if r[at[paths[1]]] == v]) for v in seconds
+        ]
+    for n, column in enumerate(figure_columns):
+        charts.append(
+            {
+                "id": f"chart-figure-{n}",
+                "title": f"{column} vs {paths[0]}",
+                "traces": [
+                    {
+                        "type": "scatter",
+                        "mode": "lines+markers",
+                        "name": label or column,
+                        "x": [r[at[paths[0]]] for r in group],
+                        "y": [r[at[column]] for r in group],
+                    }
+                    for label, group in groups
+                ],
+                "layout": {
+                    "xaxis": {"title": {"text": paths[0]}},
+                    "yaxis": {"title": {"text": column}},
+                    "showlegend": len(groups) > 1,
+                },
+            }
+        )
+    objectives = sweep.objectives or []
+    keys = [_figure_key(figure_columns, o[0]) for o in objectives]
+    if len(objectives) == 2 and all(keys):
+        x_key, y_key = keys
+        front = sorted(
+            (r for r in done if r[at["pareto"]]), key=lambda r: (r[at[x_key]], r[at[y_key]])
+        )
+
+        def label(r):
+            return ", ".join(f"{p} = {r[at[p]]:g}" for p in paths)
+
+        charts.insert(
+            0,
+            {
+                "id": "chart-pareto",
+                "title": f"Pareto front: {objectives[0][0]} ({objectives[0][1]}) vs "
+                f"{objectives[1][0]} ({objectives[1][1]})",
+                "traces": [
+                    {
+                        "type": "scatter",
+                        "mode": "markers",
+                        "name": "all points",
+                        "x": [r[at[x_key]] for r in done],
+                        "y": [r[at[y_key]] for r in done],
+                        "text": [label(r) for r in done],
+                        "marker": {"color": "#9aa5b1", "size": 8},
+                    },
+                    {
+                        "type": "scatter",
+                        "mode": "lines+markers",
+                        "name": "Pareto front",
+                        "x": [r[at[x_key]] for r in front],
+                        "y": [r[at[y_key]] for r in front],
+                        "text": [label(r) for r in front],
+                        "marker": {"color": "#d9534f", "size": 11},
+                        "line": {"color": "#d9534f"},
+                    },
+                ],
+                "layout": {
+                    "xaxis": {"title": {"text": x_key}},
+                    "yaxis": {"title": {"text": y_key}},
+                },
+            },
+        )
+    return charts
+
+
+def _cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def _display_rows(table: dict) -> list[dict]:
+    pareto = table["columns"].index("pareto")
+    rows = []
+    for row in table["rows"]:
+        cells = [_cell(v) for v in row]
+        cells[pareto] = "yes" if row[pareto] else ""
+        rows.append({"pareto": row[pareto], "cells": cells})
+    return rows
+
+
+@login_required
+def sweep_detail(request, uuid):
+    sweeps_ = Sweep.objects.select_related("architecture__project")
+    sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
+    table = sweep_services.sweep_table(sweep)
+    finished = sweep.submitted_at is not None and sweep.status in (
+        RunStatus.SUCCEEDED,
+        RunStatus.FAILED,
+    )
+    return render(
+        request,
+        "tradestudy/sweep_detail.html",
+        {
+            "sweep": sweep,
+            "columns": table["columns"],
+            "rows": _display_rows(table),
+            "front": table["front"],
+            "charts": sweep_charts(sweep, table) if finished else [],
+            "submitted": sweep.submitted_at is not None,
+            "may_edit": may_edit(request.user, sweep),
+            "api_url": reverse("api:sweep-detail", args=[sweep.uuid]),
+        },
+    )
+
+
+@login_required
+@require_POST
+def sweep_submit(request, uuid):
+    """Queue the runs of a sweep defined but never submitted (a shipped example)."""
+    with transaction.atomic():
+        sweeps_ = Sweep.objects.select_for_update(of=("self",)).select_related("architecture")
+        sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
+        access.require_object(request.user, sweep, access.WRITE, "running the sweep")
+        if sweep.submitted_at is not None or sweep.runs.exists():
+            messages.info(request, "this sweep was submitted already")
+        else:
+            sweep_services.submit_sweep(sweep, user=request.user)
+    return redirect("tradestudy:sweep-detail", uuid)
