@@ -12,7 +12,7 @@ from requirements_db.models import (
     TestLog,
     Verification,
 )
-from requirements_db.services import requirement_status, staleness
+from requirements_db.status import requirement_status, staleness
 
 
 class HistoryMixin:
@@ -135,7 +135,7 @@ class VerificationAdmin(admin.ModelAdmin):
     search_fields = ("test_case__identifier",)
     readonly_fields = [f.name for f in Verification._meta.fields] + ["stale_reasons"]
 
-    # A verdict is computed from the evidence (requirements_db.services.verify_with_*), so it
+    # A verdict is computed from the evidence (requirements_db.verification.verify_with_*), so it
     # is made through the API or the pages, never typed in.
     def has_add_permission(self, request):
         return False

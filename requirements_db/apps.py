@@ -1,4 +1,5 @@
-"""App configuration for requirements_db; connects the change-history signal handlers."""
+"""App configuration for requirements_db; connects the change-history signal handlers
+and adds the evidence section to a validation's page."""
 
 from django.apps import AppConfig
 
@@ -9,6 +10,10 @@ class RequirementsDbConfig(AppConfig):
     default_auto_field = "django.db.models.BigAutoField"
 
     def ready(self) -> None:
-        from . import history
+        # Django's app registry is ready only now: the modules below import models.
+        from tradestudy.validation.views import PAGE_SECTIONS
+
+        from . import history, validation_evidence
 
         history.connect()
+        PAGE_SECTIONS.append(validation_evidence.evidence_section)

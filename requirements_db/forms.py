@@ -6,7 +6,15 @@ from django import forms
 
 from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
-from requirements_db.choices import Category, VerificationMethod, VerificationStatus, VModelLevel
+from requirements_db import interchange
+from requirements_db.choices import (
+    VALIDATION_METRICS,
+    Category,
+    VerificationMethod,
+    VerificationStatus,
+    VModelLevel,
+)
+from requirements_db.models import TestCase
 from tradestudy.choices import RunStatus
 from tradestudy.models import Run
 
@@ -87,8 +95,6 @@ class RequirementImportForm(ProjectChoiceMixin, forms.Form):
         return cleaned
 
     def clean_file(self):
-        from requirements_db import interchange
-
         upload = self.cleaned_data["file"]
         try:
             self.text = upload.read().decode("utf-8-sig")
@@ -96,3 +102,20 @@ class RequirementImportForm(ProjectChoiceMixin, forms.Form):
             raise forms.ValidationError("must be UTF-8 text") from None
         self.guessed = interchange.guess_format(upload.name or "", self.text)
         return upload
+
+
+class AttachValidationForm(forms.Form):
+    """A test case of the validation's project (evidence stays within its project)."""
+
+    test_case = forms.ModelChoiceField(queryset=None, label="Test case")
+    note = forms.CharField(required=False, max_length=500)
+
+    def __init__(self, *args, project_id, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.fields["test_case"].queryset = TestCase.objects.filter(
+            metric__in=VALIDATION_METRICS, leg__project_id=project_id
+        ).order_by("identifier")
+        self.fields["test_case"].label_from_instance = lambda case: (
+            f"{case.identifier}: {case.criterion_text}"
+        )
+        self.fields["test_case"].help_text = "test cases judging a validation figure"

@@ -5,7 +5,7 @@ Both carry the same content, the requirement-set dict that fixtures/requirements
 (``requirements``, ``test_legs``, ``test_cases``): identifiers, titles, text, category, parent,
 verification method, V-model level, metric, comparator, threshold and unit; each test leg; each
 test case with its leg, the requirements it verifies, its signals, procedure and criterion.
-Importing applies that dict with requirements_db.services.apply_requirement_set: keyed by
+Importing applies that dict with requirements_db.requirement_sets.apply_requirement_set: keyed by
 identifier, all or nothing, an error naming the CSV line or the ReqIF element at fault.
 
 CSV: one file, one row per item, its kind in the ``type`` column (``requirement``,
@@ -51,7 +51,7 @@ from reqif.reqif_bundle import ReqIFBundle
 from reqif.unparser import ReqIFUnparser
 
 from requirements_db.models import Requirement, TestCase, TestLeg
-from requirements_db.services import (
+from requirements_db.requirement_sets import (
     REQUIREMENT_FIELDS,
     TEST_CASE_FIELDS,
     TEST_LEG_FIELDS,

@@ -2,7 +2,7 @@
 
 from django.urls import path
 
-from . import views
+from . import validation_evidence, views
 
 app_name = "requirements_db"
 
@@ -18,4 +18,9 @@ urlpatterns = [
         name="attach-run",
     ),
     path("test-cases/<int:pk>/run-scenario/", views.run_scenario, name="run-scenario"),
+    path(
+        "validations/<uuid:pk>/attach/",
+        validation_evidence.validation_attach,
+        name="validation-attach",
+    ),
 ]

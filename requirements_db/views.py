@@ -22,13 +22,8 @@ from requirements_db.choices import VerificationStatus
 from requirements_db.forms import AttachRunForm, RequirementFilterForm, RequirementImportForm
 from requirements_db.history import acting_as
 from requirements_db.models import Requirement, TestCase
-from requirements_db.services import (
-    all_requirement_statuses,
-    requirement_status,
-    verify_scenarios,
-    verify_with_run,
-    verify_with_scenario,
-)
+from requirements_db.status import all_requirement_statuses, requirement_status
+from requirements_db.verification import verify_scenarios, verify_with_run, verify_with_scenario
 from tradestudy.comparison import run_chart
 
 

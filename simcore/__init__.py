@@ -13,7 +13,7 @@ from .correlation import correlation_coefficient, nccp
 from .cycles import Cycle, builtin_cycle, load_cycle_csv, parse_cycle_csv
 from .errors import CycleError, SimcoreInputError, SpecError
 from .procedures import run_test
-from .scenario import run_scenario
+from .scenario_run import run_scenario
 from .simulate import SimResult, simulate
 from .spec import VehicleSpec, load_spec, parse_spec
 from .vehicle import Vehicle

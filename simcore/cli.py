@@ -101,7 +101,7 @@ def _print_table(out: dict, indent: str = "") -> None:
 
 
 def _scenario(args) -> int:
-    from .scenario import run_scenario
+    from .scenario_run import run_scenario
 
     out = run_scenario(args.file).to_dict()
     if args.json:

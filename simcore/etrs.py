@@ -48,8 +48,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from .powermode import Transition
-
-KPH_PER_MPS = 3.6
+from .units import MPS_TO_KPH
 
 
 class Range(StrEnum):
@@ -144,7 +143,7 @@ class EtrsMachine:
     def step(self, inputs: EtrsInputs) -> EtrsOutputs:
         """Apply the fallback, then this tick's request; return the range and the command."""
         self.last_transitions = []
-        slow = abs(inputs.vehicle_speed_mps) * KPH_PER_MPS < self.config.shift_speed_max_kph
+        slow = abs(inputs.vehicle_speed_mps) * MPS_TO_KPH < self.config.shift_speed_max_kph
         if not inputs.propulsion_active and self.range is not Range.P:
             if slow:
                 self._go(Range.P, "fallback_park")

@@ -16,7 +16,6 @@ from pathlib import Path
 from django.db import transaction
 
 from evstudy.projects.models import default_project
-from requirements_db.services import load_requirement_set
 from tradestudy.architectures.services import library_row, load_architecture_file
 from tradestudy.library.cycles import load_builtin_cycle
 from tradestudy.models import Architecture, DriveUnit, RiskMatrix
@@ -55,8 +54,10 @@ def architectures_by_file(vehicles_dir: Path) -> dict[str, Architecture]:
 
 
 @transaction.atomic
-def load_reference_data(fixtures_dir: Path) -> LoadReport:
-    """Load everything under ``fixtures_dir``; return how many rows of each kind were written."""
+def load_trade_study_data(fixtures_dir: Path) -> LoadReport:
+    """Load the trade study's fixtures under ``fixtures_dir`` (cycles, library, architectures,
+    risk and trade-off matrices, studies, sweeps); how many rows of each kind were written.
+    requirements_db.reference_data.load_reference_data loads these and the requirements."""
     report = LoadReport()
     for path in sorted((fixtures_dir / "cycles").glob("*.csv")):
         _, created, changed = load_builtin_cycle(path)
@@ -71,10 +72,6 @@ def load_reference_data(fixtures_dir: Path) -> LoadReport:
         _, changed = load_architecture_file(path)
         report.add("architectures", changed)
     architectures = architectures_by_file(vehicles_dir)
-
-    for path in sorted((fixtures_dir / "requirements").glob("*.json")):
-        counts = load_requirement_set(path, actor="load_reference_data")
-        report.add("requirements and test cases", counts["created"] + counts["changed"])
 
     risk_path = fixtures_dir / "risk" / "rpn_matrix.json"
     if risk_path.exists():

@@ -35,11 +35,6 @@ urlpatterns = [
     path("validations/", validation_views.validation_list, name="validation-list"),
     path("validations/new/", validation_views.validation_new, name="validation-new"),
     path("validations/<uuid:pk>/", validation_views.validation_detail, name="validation-detail"),
-    path(
-        "validations/<uuid:pk>/attach/",
-        validation_views.validation_attach,
-        name="validation-attach",
-    ),
     path("sweeps/", sweep_views.sweep_list, name="sweep-list"),
     path("sweeps/new/", sweep_views.sweep_new, name="sweep-new"),
     path("sweeps/<uuid:uuid>/", sweep_views.sweep_detail, name="sweep-detail"),

@@ -22,7 +22,8 @@ from requirements_db.models import (
     Verification,
 )
 from requirements_db.models.requirements import METRIC_CHOICES
-from requirements_db.services import TestLogError, _log_value, staleness
+from requirements_db.status import requirement_status, staleness
+from requirements_db.test_logs import TestLogError, _log_value
 from tradestudy.models import Run, ValidationRun
 
 
@@ -53,8 +54,6 @@ class RequirementSerializer(ModelCleanSerializer):
         statuses = self.context.get("statuses")
         if statuses is not None and obj.pk in statuses:
             return statuses[obj.pk]
-        from requirements_db.services import requirement_status
-
         return requirement_status(obj).status
 
     @extend_schema_field({"type": "object", "additionalProperties": {"type": "string"}})

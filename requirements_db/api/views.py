@@ -30,11 +30,9 @@ from requirements_db.choices import (
 )
 from requirements_db.history import acting_as, history_of
 from requirements_db.models import Requirement, TestCase, TestLeg, TestLog, Verification
-from requirements_db.services import (
-    TestLogError,
-    parse_test_log,
-    requirement_status,
-    status_counts,
+from requirements_db.status import requirement_status, status_counts
+from requirements_db.test_logs import TestLogError, parse_test_log
+from requirements_db.verification import (
     verify_with_run,
     verify_with_scenario,
     verify_with_test_log,

@@ -3,7 +3,7 @@ validation on a logged drive attached to a test case, with its verdict.
 
 The criterion (metric, comparator, threshold) is copied at the time of judging, so a verdict
 shows what it was judged against even after the test case changes; the change makes the
-evidence stale (requirements_db.services.staleness). A scenario verdict has no metric: it is
+evidence stale (requirements_db.status.staleness). A scenario verdict has no metric: it is
 the scenario's own pass/fail, and the evidence keeps the scenario file's SHA-256 and the simcore
 version that ran it, so editing either makes it stale.
 """

@@ -71,7 +71,7 @@ def runner(monkeypatch, settings, transactional_db):
 
 @pytest.fixture
 def reference_data(transactional_db):
-    from tradestudy.reference_data import load_reference_data
+    from requirements_db.reference_data import load_reference_data
 
     load_reference_data(Path(django_settings.BASE_DIR) / "fixtures")
 

@@ -14,6 +14,7 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 from evstudy.projects.models import Project, Role, default_project
 from requirements_db import interchange
 from requirements_db.models import Requirement, TestCase
+from requirements_db.reference_data import load_reference_data
 from simcore.logdata import parse_log_csv
 from tests.jobs.conftest import vehicle_document
 from tests.members import join
@@ -28,7 +29,6 @@ from tradestudy.models import (
     Sweep,
     TradeOffMatrix,
 )
-from tradestudy.reference_data import load_reference_data
 from tradestudy.validation import services as validation_services
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"

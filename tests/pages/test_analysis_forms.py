@@ -10,11 +10,11 @@ import pytest
 from django.contrib.auth import get_user_model
 from django.core.files.uploadedfile import SimpleUploadedFile
 
+from requirements_db.reference_data import load_reference_data
 from tests.logged_drives import log_csv
 from tests.members import join
 from tradestudy.jobs import claims
 from tradestudy.models import Architecture, CalibrationJob, DriveLog, Sweep, ValidationRun
-from tradestudy.reference_data import load_reference_data
 
 pytestmark = pytest.mark.django_db
 

@@ -6,9 +6,9 @@ import re
 import pytest
 from django.contrib.auth import get_user_model
 
+from requirements_db.reference_data import load_reference_data
 from tests.members import join
 from tradestudy.models import Architecture, Run, Study
-from tradestudy.reference_data import load_reference_data
 
 pytestmark = pytest.mark.django_db
 

@@ -14,7 +14,7 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 from evstudy.projects.models import Project, Role, default_project
 from requirements_db import interchange
 from requirements_db.models import Requirement, TestCase, TestLeg
-from requirements_db.services import load_requirement_set
+from requirements_db.requirement_sets import load_requirement_set
 from tests.api.conftest import client_for
 from tests.members import join
 
@@ -132,8 +132,8 @@ def test_names_are_unique_within_a_project_only(two_projects, no_dispatch):
 
 def test_the_reference_data_reloads_beside_another_projects_namesakes(settings):
     from evstudy.projects.models import Project
+    from requirements_db.reference_data import load_reference_data
     from tradestudy.models import Architecture, RiskMatrix, Study
-    from tradestudy.reference_data import load_reference_data
 
     fixtures = Path(settings.BASE_DIR) / "fixtures"
     load_reference_data(fixtures)

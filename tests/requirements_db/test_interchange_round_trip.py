@@ -15,7 +15,7 @@ from django.core.management import CommandError, call_command
 
 from requirements_db import interchange
 from requirements_db.models import Requirement, TestCase, TestLeg
-from requirements_db.services import load_requirement_set
+from requirements_db.requirement_sets import load_requirement_set
 from tests.members import join
 
 pytestmark = pytest.mark.django_db

@@ -7,7 +7,7 @@ import pytest
 
 from requirements_db.choices import METRICS
 from requirements_db.models import ChangeRecord, Requirement, TestCase
-from requirements_db.services import load_requirement_set
+from requirements_db.requirement_sets import load_requirement_set
 
 PATH = Path(__file__).resolve().parents[2] / "fixtures" / "requirements" / "psc_requirements.json"
 DATA = json.loads(PATH.read_text(encoding="utf-8"))

@@ -13,13 +13,8 @@ import simcore
 from requirements_db.choices import Verdict, VerificationStatus
 from requirements_db.models import Requirement, TestCase, TestLeg, Verification
 from requirements_db.scenarios import sha256_of
-from requirements_db.services import (
-    all_requirement_statuses,
-    requirement_status,
-    staleness,
-    verify_scenarios,
-    verify_with_scenario,
-)
+from requirements_db.status import all_requirement_statuses, requirement_status, staleness
+from requirements_db.verification import verify_scenarios, verify_with_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "fixtures" / "scenarios"
 
@@ -137,7 +132,7 @@ def test_the_batch_statuses_agree_with_requirement_status(power_up, scenario_dir
 
 
 def test_the_shipped_test_plan_verifies_every_software_safety_requirement(db, settings):
-    from tradestudy.reference_data import load_reference_data
+    from requirements_db.reference_data import load_reference_data
 
     load_reference_data(Path(settings.BASE_DIR) / "fixtures")
     assert TestCase.objects.get(identifier="TC-SAFE-001").scenario == "pm_power_up_nominal"

@@ -2,7 +2,7 @@
 
 import pytest
 
-from requirements_db.services import TestLogError, parse_test_log
+from requirements_db.test_logs import TestLogError, parse_test_log
 
 
 def test_it_reads_a_csv_log():

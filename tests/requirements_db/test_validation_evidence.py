@@ -6,7 +6,8 @@ from django.core.exceptions import ValidationError
 from django.db import IntegrityError, transaction
 
 from requirements_db.models import Requirement, TestCase, TestLeg, Verification
-from requirements_db.services import requirement_status, verify_with_run, verify_with_validation
+from requirements_db.status import requirement_status
+from requirements_db.verification import verify_with_run, verify_with_validation
 from simcore.logdata import parse_log_csv
 from tests.jobs.conftest import vehicle_document
 from tests.logged_drives import log_csv, scaled_noise_free

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from requirements_db.models import TestCase
-from requirements_db.services import meets, verdict
+from requirements_db.verification import meets, verdict
 
 
 @pytest.mark.parametrize(

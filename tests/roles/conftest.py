@@ -15,7 +15,7 @@ from django.db.models import Model
 
 from evstudy.projects.models import Membership, Project, Role
 from requirements_db.models import Requirement, TestCase, TestLeg, TestLog
-from requirements_db.services import verify_with_test_log
+from requirements_db.verification import verify_with_test_log
 from simcore.logdata import parse_log_csv
 from tests.api.conftest import client_for, no_dispatch  # noqa: F401 (no_dispatch: a fixture)
 from tests.jobs.conftest import vehicle_document

@@ -6,7 +6,8 @@ import json
 import pytest
 
 from simcore.errors import SimcoreInputError
-from simcore.scenario import ScenarioError, load_scenario, parse_scenario, run_scenario
+from simcore.scenario import ScenarioError, load_scenario, parse_scenario
+from simcore.scenario_run import run_scenario
 
 BASE = {
     "schema": "psc-scenario/1",

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from simcore import powermode
-from simcore.scenario import coverage_universe, run_scenario
+from simcore.scenario_run import coverage_universe, run_scenario
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 SCENARIOS = sorted((FIXTURES / "scenarios").glob("*.json"))

@@ -42,23 +42,3 @@ class ValidationForm(ArchitectureJobForm):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise ValidationError("must be a number > 0")
         return value
-
-
-class AttachValidationForm(forms.Form):
-    """A test case of the validation's project (evidence stays within its project)."""
-
-    test_case = forms.ModelChoiceField(queryset=None, label="Test case")
-    note = forms.CharField(required=False, max_length=500)
-
-    def __init__(self, *args, project_id, **kwargs):
-        from requirements_db.choices import VALIDATION_METRICS
-        from requirements_db.models import TestCase
-
-        super().__init__(*args, **kwargs)
-        self.fields["test_case"].queryset = TestCase.objects.filter(
-            metric__in=VALIDATION_METRICS, leg__project_id=project_id
-        ).order_by("identifier")
-        self.fields["test_case"].label_from_instance = lambda case: (
-            f"{case.identifier}: {case.criterion_text}"
-        )
-        self.fields["test_case"].help_text = "test cases judging a validation figure"

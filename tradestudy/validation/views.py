@@ -3,26 +3,23 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
-from django.contrib import messages
 from django.contrib.auth.decorators import login_required
 from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.shortcuts import get_object_or_404, redirect, render
 from django.urls import reverse
-from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
-from requirements_db.history import acting_as
-from requirements_db.services import verify_with_validation
 from simcore.logdata import LOG_SIGNALS
 from simcore.units import MPS_TO_MPH
 from tradestudy.choices import RunStatus
 from tradestudy.models import RunSeries, ValidationRun
 from tradestudy.pages import MAX_CHART_POINTS, apply_errors, thin_out
 from tradestudy.validation import services as validation_services
-from tradestudy.validation.forms import AttachValidationForm, ValidationForm
+from tradestudy.validation.forms import ValidationForm
 
 SIGNAL_TITLES = {
     "motor_torque_front_nm": "Front motor torque",
@@ -145,20 +142,21 @@ def validation_charts(job: ValidationRun) -> list[dict]:
     return charts
 
 
-def _validation_page(request, job, attach_form=None):
+# What other apps add to a validation's page, in order: each is called as
+# ``section(request, job, state)`` and returns HTML ("" for nothing). ``state`` is what a refused
+# POST of that app handed to validation_page (its bound form). The requirements app adds the
+# evidence a validation is for (requirements_db.validation_evidence).
+PAGE_SECTIONS: list[Callable[..., str]] = []
+
+
+def validation_page(request, job, *, status: int = 200, state: dict | None = None):
+    """A validation's page: its figures, overlays and the sections of PAGE_SECTIONS."""
     finished = job.status == RunStatus.SUCCEEDED
-    editable = may_edit(request.user, job)
     signals = job.figures.get("signals") or {}
     rows = [
         {"name": name, "title": SIGNAL_TITLES.get(name, name), **figures}
         for name, figures in signals.items()
     ]
-    evidence = list(
-        access.visible(job.verifications.select_related("test_case"), request.user).order_by(
-            "-judged_at"
-        )
-    )
-    charts = validation_charts(job) if finished else []
     return render(
         request,
         "tradestudy/validation_detail.html",
@@ -166,22 +164,17 @@ def _validation_page(request, job, attach_form=None):
             "job": job,
             "rows": rows,
             "figures": job.figures,
-            "charts": charts,
+            "charts": validation_charts(job) if finished else [],
             "api_url": reverse("api:validation-detail", args=[job.pk]),
-            "attach_form": (attach_form or _attach_form(job)) if finished and editable else None,
-            "evidence": evidence,
+            "sections": [section(request, job, state) for section in PAGE_SECTIONS],
             "finished": finished,
-            "may_edit": editable,
+            "may_edit": may_edit(request.user, job),
         },
-        status=400 if attach_form is not None else 200,
+        status=status,
     )
 
 
-def _attach_form(job, data=None):
-    return AttachValidationForm(data, project_id=access.project_id_of(job))
-
-
-def _validation(request, pk):
+def validation_of(request, pk):
     """The validation ``pk`` if the user sees it, else 404."""
     jobs_ = ValidationRun.objects.select_related("architecture__project", "log")
     return get_object_or_404(access.visible(jobs_, request.user), pk=pk)
@@ -189,30 +182,4 @@ def _validation(request, pk):
 
 @login_required
 def validation_detail(request, pk):
-    return _validation_page(request, _validation(request, pk))
-
-
-@login_required
-@require_POST
-def validation_attach(request, pk):
-    """Attach a succeeded validation to a test case judging one of its figures."""
-    job = _validation(request, pk)
-    access.require_object(request.user, job, access.WRITE, "attaching evidence")
-    form = _attach_form(job, request.POST)
-    if form.is_valid():
-        test_case = form.cleaned_data["test_case"]
-        try:
-            with acting_as(request.user):
-                verification = verify_with_validation(
-                    test_case, job, user=request.user, note=form.cleaned_data["note"]
-                )
-        except ValidationError as exc:
-            apply_errors(form, exc, {"validation": "test_case"}, "test_case")
-        else:
-            messages.success(
-                request,
-                f"{test_case.identifier}: {verification.verdict} ({test_case.criterion_text}, "
-                f"measured {verification.measured_value:g})",
-            )
-            return redirect("tradestudy:validation-detail", job.pk)
-    return _validation_page(request, job, attach_form=form)
+    return validation_page(request, validation_of(request, pk))

@@ -6,8 +6,8 @@ from django.conf import settings
 from django.core.exceptions import ValidationError
 from django.core.management.base import BaseCommand, CommandError
 
+from requirements_db.reference_data import load_reference_data
 from simcore.errors import SimcoreInputError
-from tradestudy.reference_data import load_reference_data
 
 
 class Command(BaseCommand):

@@ -1,6 +1,6 @@
 """``manage.py run_reference_study``: run the reference studies in this process through simcore,
-then the PSC logic scenarios the test plan names (requirements_db.services.verify_scenarios), and
-judges the simulated test cases on the runs of the architecture the risk matrix prefers.
+then the PSC logic scenarios the test plan names (requirements_db.verification.verify_scenarios),
+and judge the simulated test cases on the runs of the architecture the risk matrix prefers.
 
 Runs that already succeeded for the same spec and simcore version are kept, and a scenario whose
 newest verdict is still current is not run again, so a second call only runs what is new;
@@ -11,7 +11,7 @@ from django.core.management.base import BaseCommand, CommandError
 
 from evstudy.projects.models import default_project
 from requirements_db.models import TestCase
-from requirements_db.services import verify_scenarios, verify_with_reference_runs
+from requirements_db.verification import verify_scenarios, verify_with_reference_runs
 from tradestudy.models import RiskMatrix, Study
 from tradestudy.risk.services import risk_summary
 from tradestudy.studies.services import run_study_inline
@@ -29,10 +29,6 @@ class Command(BaseCommand):
         )
 
     def handle(self, *args, force: bool, studies: list[str] | None, **options):
-        import simcore
-
-        if not callable(getattr(simcore, "run_test", None)):
-            raise CommandError("simcore does not provide run_test(spec, test, ...) yet")
         names = studies or list(REFERENCE_STUDIES)
         for name in names:
             study = Study.objects.filter(project=default_project(), name=name).first()
