@@ -71,13 +71,6 @@ class Verdict(models.TextChoices):
     FAILED = "failed", "Failed"
 
 
-class EvidenceSource(models.TextChoices):
-    RUN = "run", "Simulation run"
-    TEST_LOG = "test_log", "Uploaded test log"
-    SCENARIO = "scenario", "PSC logic scenario"
-    VALIDATION = "validation", "Model validation"
-
-
 class VerificationStatus(models.TextChoices):
     """A requirement's status, rolled up from the evidence of its test cases."""
 

@@ -6,6 +6,7 @@ from django import forms
 
 from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
+from evstudy.uploads import form_text
 from requirements_db import interchange
 from requirements_db.choices import (
     VALIDATION_METRICS,
@@ -96,10 +97,7 @@ class RequirementImportForm(ProjectChoiceMixin, forms.Form):
 
     def clean_file(self):
         upload = self.cleaned_data["file"]
-        try:
-            self.text = upload.read().decode("utf-8-sig")
-        except UnicodeDecodeError:
-            raise forms.ValidationError("must be UTF-8 text") from None
+        self.text = form_text(upload)
         self.guessed = interchange.guess_format(upload.name or "", self.text)
         return upload
 

@@ -39,10 +39,5 @@ def scenario_path(name: str) -> Path:
     return path
 
 
-def scenario_names() -> list[str]:
-    """Every scenario of the folder, by name."""
-    return sorted(p.stem for p in scenario_dir().glob("*.json"))
-
-
 def sha256_of(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()

@@ -455,11 +455,6 @@ class PowerModeMachine:
             for prev, want in zip(last, wanted)
         )
 
-    def reset_coverage(self) -> None:
-        """Forget the recorded states and transitions (the current state stays visited)."""
-        self.visited = {self.state.value}
-        self.fired = set()
-
 
 def with_timing(config: PowerModeConfig, **stages: tuple[float, float]) -> PowerModeConfig:
     """A copy of ``config`` with some stage timings replaced, e.g. ``precharge=(0.05, 0.4)``."""

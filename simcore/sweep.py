@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from .errors import SimcoreInputError
-from .parameters import SWEEP_PARAMETERS, get_value, resolve, with_values
+from .parameters import SWEEP_PARAMETERS, resolve, with_values
 from .procedures import ALL, TESTS, run_test
 from .reporting import json_safe
 from .spec import VehicleSpec, parse_spec
@@ -403,8 +403,3 @@ def run_sweep(
         pareto=front,
         wall_time_s=time.perf_counter() - started,
     )
-
-
-def base_value(sweep: SweepDefinition, parameter: str) -> float:
-    """The base document's value of a swept parameter (for marking it on a plot)."""
-    return get_value(sweep.document, parameter, SWEEP_PARAMETERS)

@@ -9,11 +9,11 @@ from django.core.exceptions import ValidationError
 
 from evstudy.projects import access
 from evstudy.projects.forms import scope, with_project
+from evstudy.uploads import form_text
 from simcore.logdata import LogDataError, parse_log_csv
 from tradestudy.choices import STRATEGY_FORM_CHOICES
 from tradestudy.models import Architecture
 
-MAX_UPLOAD_BYTES = 20 * 1024 * 1024
 STRATEGY_OR_SPEC = [("", "the spec's own"), *STRATEGY_FORM_CHOICES]
 REGEN_OR_SPEC = [("", "the spec's own"), ("on", "on"), ("off", "off")]
 
@@ -37,17 +37,9 @@ def regen_value(raw: str) -> bool | None:
     return {"on": True, "off": False}.get(raw or "")
 
 
-def read_text(upload, field_label: str = "file") -> str:
-    """The text of an uploaded file (UTF-8, a BOM allowed)."""
-    if upload.size > MAX_UPLOAD_BYTES:
-        raise ValidationError(f"larger than {MAX_UPLOAD_BYTES // 2**20} MiB")
-    try:
-        text = upload.read().decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ValidationError(f"the {field_label} must be UTF-8 text") from None
-    if "\x00" in text:
-        raise ValidationError(f"the {field_label} must not contain NUL characters")
-    return text
+def read_text(upload) -> str:
+    """The text of an uploaded file (evstudy.uploads); the field's error otherwise."""
+    return form_text(upload)
 
 
 def parse_log_upload(upload, name: str = ""):

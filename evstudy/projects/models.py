@@ -49,9 +49,6 @@ class Project(models.Model):
     def __str__(self) -> str:
         return self.name
 
-    def owner_count(self) -> int:
-        return self.memberships.filter(role=Role.OWNER).count()
-
 
 class Membership(models.Model):
     project = models.ForeignKey(Project, on_delete=models.CASCADE, related_name="memberships")

@@ -19,6 +19,7 @@ from evstudy.api.filters import Filter
 from evstudy.api.renderers import CSVRenderer
 from evstudy.api.serializers import asked_project, target_project_id
 from evstudy.projects import access
+from evstudy.uploads import api_text
 from requirements_db import interchange
 from requirements_db.choices import (
     Category,
@@ -213,10 +214,7 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
         )
         upload.is_valid(raise_exception=True)
         data = upload.validated_data
-        try:
-            text = data["file"].read().decode("utf-8-sig")
-        except UnicodeDecodeError:
-            raise ValidationError({"file": ["must be UTF-8 text"]}) from None
+        text = api_text(data["file"])
         file_format = data.get("file_format") or interchange.guess_format(
             data["file"].name or "", text
         )
@@ -334,11 +332,9 @@ class TestLogViewSet(
         errors = access.check_same_project(project, {"architecture": architecture})
         if errors:
             raise ValidationError(errors)
+        text = api_text(data["file"])
         try:
-            text = data["file"].read().decode("utf-8-sig")
             values = parse_test_log(text, data["file"].name or "")
-        except UnicodeDecodeError:
-            raise ValidationError({"file": ["must be UTF-8 text"]}) from None
         except TestLogError as exc:
             raise ValidationError({"file": [str(exc)]}) from None
         log = TestLog.objects.create(

@@ -8,8 +8,8 @@ from django.db import transaction as django_transaction
 from rest_framework.test import APIClient
 
 from evstudy.api.models import Token
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.jobs import transport
 from tradestudy.jobs.runner import InProcessRunner

@@ -2,7 +2,7 @@
 
 import pytest
 
-from tests.jobs.conftest import vehicle_document
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.models import Architecture, Battery, DriveUnit, VehicleBody
 
 pytestmark = pytest.mark.django_db

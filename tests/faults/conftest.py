@@ -11,8 +11,13 @@ import time
 import pytest
 from django.conf import settings
 
-from tests.jobs.celery_workers import Worker, test_database_url, use_test_broker, wait_until
-from tests.jobs.conftest import architecture  # noqa: F401  (a fixture of these tests too)
+from tests.tradestudy.jobs.celery_workers import (
+    Worker,
+    test_database_url,
+    use_test_broker,
+    wait_until,
+)
+from tests.tradestudy.jobs.conftest import architecture  # noqa: F401  (a fixture of these tests too)
 from tradestudy.models import Run, RunSeries, Study
 
 # Short limits so a lost message or a stale claim comes back within seconds.

@@ -6,7 +6,7 @@ import pytest
 from django.db import connection
 
 from tests.faults.conftest import assert_every_run_done_once
-from tests.jobs.celery_workers import wait_until
+from tests.tradestudy.jobs.celery_workers import wait_until
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.jobs import transport
 from tradestudy.models import Run

@@ -5,7 +5,7 @@ run ends once, none stays running."""
 import pytest
 
 from tests.faults.conftest import assert_every_run_done_once, make_study
-from tests.jobs.celery_workers import wait_until
+from tests.tradestudy.jobs.celery_workers import wait_until
 from tradestudy.jobs import transport
 from tradestudy.models import Run, Study
 from tradestudy.studies import services as study_services

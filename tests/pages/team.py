@@ -16,8 +16,8 @@ from requirements_db import interchange
 from requirements_db.models import Requirement, TestCase
 from requirements_db.reference_data import load_reference_data
 from simcore.logdata import parse_log_csv
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.calibration import services as calibration_services
 from tradestudy.jobs.runs import execute_run, queue_run

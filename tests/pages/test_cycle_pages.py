@@ -9,7 +9,7 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 
 from evstudy.projects.models import Role, default_project
 from simcore.cycles import builtin_cycle
-from tests.jobs.conftest import vehicle_document
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, DriveCycle, Run
 

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.django_db
 
 @pytest.fixture
 def two(db):
-    from tests.jobs.conftest import vehicle_document
+    from tests.tradestudy.jobs.conftest import vehicle_document
 
     first = architecture_from_spec(vehicle_document("arch1_efad_idm190_awd"))
     second = architecture_from_spec(vehicle_document("arch2_aam_rwd"))

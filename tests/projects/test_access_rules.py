@@ -10,8 +10,8 @@ from django.core.management.base import CommandError
 
 from evstudy.projects import access, services
 from evstudy.projects.models import Membership, Project, Role, default_project
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, DriveUnit, Run
 

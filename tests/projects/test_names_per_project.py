@@ -88,7 +88,7 @@ def test_an_identifier_is_refused_twice_in_a_project_and_allowed_in_another(two_
 
 
 def test_names_are_unique_within_a_project_only(two_projects, no_dispatch):
-    from tests.jobs.conftest import vehicle_document
+    from tests.tradestudy.jobs.conftest import vehicle_document
     from tradestudy.models import Architecture, RiskMatrix, Study
 
     p, q, api = two_projects

@@ -4,7 +4,7 @@ import pytest
 
 from requirements_db.status import requirement_status
 from requirements_db.verification import verify_with_reference_runs
-from tests.jobs.conftest import vehicle_document
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.jobs import runs as run_jobs
 

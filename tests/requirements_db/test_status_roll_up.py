@@ -6,7 +6,7 @@ import simcore
 from requirements_db.models import Requirement, TestLog
 from requirements_db.status import requirement_status, roll_up, staleness, status_counts
 from requirements_db.verification import verify_with_run, verify_with_test_log
-from tests.jobs.conftest import vehicle_document
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import Run

@@ -9,9 +9,9 @@ from requirements_db.models import Requirement, TestCase, TestLeg, Verification
 from requirements_db.status import requirement_status
 from requirements_db.verification import verify_with_run, verify_with_validation
 from simcore.logdata import parse_log_csv
-from tests.jobs.conftest import vehicle_document
 from tests.logged_drives import log_csv, scaled_noise_free
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.jobs import claims, transport
 from tradestudy.jobs import runs as run_jobs

@@ -5,7 +5,7 @@ from django.core.exceptions import ValidationError
 
 from requirements_db.models import TestLog
 from requirements_db.verification import verify_with_run, verify_with_test_log
-from tests.jobs.conftest import vehicle_document
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.jobs import runs as run_jobs
 

@@ -18,8 +18,8 @@ from requirements_db.models import Requirement, TestCase, TestLeg, TestLog
 from requirements_db.verification import verify_with_test_log
 from simcore.logdata import parse_log_csv
 from tests.api.conftest import client_for, no_dispatch  # noqa: F401 (no_dispatch: a fixture)
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.choices import RunStatus
 from tradestudy.jobs import runs as run_jobs

@@ -11,8 +11,8 @@ from evstudy.projects.models import Membership, Role
 from requirements_db.models import Requirement, TestLog, Verification
 from simcore.logdata import parse_log_csv
 from tests.api.conftest import client_for
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.choices import RunStatus
 from tradestudy.jobs import runs as run_jobs

@@ -14,6 +14,7 @@ from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
 from evstudy.api.idempotency import HEADER as IDEMPOTENCY_HEADER
+from evstudy.uploads import api_text
 from simcore.errors import SpecError
 from simcore.logdata import LogDataError, parse_log_csv
 from simcore.procedures import refusal
@@ -116,17 +117,9 @@ ARCHITECTURES_WITH_PARTS = Architecture.objects.select_related(
 )
 
 
-MAX_LOG_BYTES = 20 * 1024 * 1024
-
-
 def read_upload(upload, field: str = "file") -> str:
-    """The text of an uploaded file (UTF-8, a BOM allowed); 400 naming ``field`` otherwise."""
-    if upload.size > MAX_LOG_BYTES:
-        raise ValidationError({field: [f"larger than {MAX_LOG_BYTES // 2**20} MiB"]})
-    try:
-        return upload.read().decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ValidationError({field: ["must be UTF-8 text"]}) from None
+    """The text of an uploaded file (evstudy.uploads); 400 naming ``field`` otherwise."""
+    return api_text(upload, field)
 
 
 def parse_log(text: str, name: str, field: str):

@@ -23,6 +23,7 @@ from evstudy.api.serializers import (
     project_choice_field,
     target_project_id,
 )
+from evstudy.uploads import api_text
 from simcore.errors import SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
 from tradestudy.api.common import PROJECT_PARAMETER, SPEC_DOCUMENT, api_path, spec_error_body
@@ -173,13 +174,7 @@ class ArchitectureViewSet(
         if (upload is None) == (data.get("yaml") is None):
             raise ValidationError({"yaml": ["give the YAML as yaml (text) or file, one of them"]})
         field = "file" if upload is not None else "yaml"
-        if upload is not None:
-            try:
-                text = upload.read().decode("utf-8-sig")
-            except UnicodeDecodeError:
-                raise ValidationError({"file": ["must be UTF-8 text"]}) from None
-        else:
-            text = data["yaml"]
+        text = api_text(upload) if upload is not None else data["yaml"]
         try:
             document = parse_fastsim_yaml(text, source=getattr(upload, "name", "") or "")
         except SimcoreInputError as exc:

@@ -16,6 +16,8 @@ from evstudy.api.serializers import (
     ScopedModelSerializer,
     project_choice_field,
 )
+from evstudy.uploads import api_text
+from simcore.cycles import parse_cycle_csv
 from simcore.errors import CycleError
 from tradestudy.api.common import api_path
 from tradestudy.choices import (
@@ -133,13 +135,7 @@ class DriveCycleViewSet(viewsets.ModelViewSet):
             data=request.data, context=self.get_serializer_context()
         )
         upload.is_valid(raise_exception=True)
-        from simcore.cycles import parse_cycle_csv
-
-        raw = upload.validated_data["file"].read()
-        try:
-            text = raw.decode("utf-8-sig")
-        except UnicodeDecodeError:
-            raise ValidationError({"file": ["must be UTF-8 text"]}) from None
+        text = api_text(upload.validated_data["file"])
         try:
             cycle = parse_cycle_csv(text, name=upload.validated_data["name"])
         except CycleError as exc:

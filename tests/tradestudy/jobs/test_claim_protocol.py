@@ -7,7 +7,7 @@ from datetime import timedelta
 import pytest
 from django.utils import timezone
 
-from tests.jobs.conftest import DEAD_PID
+from tests.tradestudy.jobs.conftest import DEAD_PID
 from tradestudy.jobs import claims
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import Run, RunSeries

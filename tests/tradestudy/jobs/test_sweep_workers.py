@@ -10,9 +10,9 @@ import pytest
 from django.contrib.auth import get_user_model
 
 from evstudy.api.models import Token
-from tests.jobs.celery_workers import wait_until
-from tests.jobs.conftest import vehicle_document
 from tests.members import join
+from tests.tradestudy.jobs.celery_workers import wait_until
+from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Run, Sweep
 

@@ -11,7 +11,7 @@ import signal
 import pytest
 import redis
 
-from tests.jobs.celery_workers import wait_until
+from tests.tradestudy.jobs.celery_workers import wait_until
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.jobs import transport
 from tradestudy.models import Run, RunSeries

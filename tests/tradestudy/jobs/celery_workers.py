@@ -17,7 +17,7 @@ from django.db import connection
 
 from evstudy import celery_app
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 # A Redis database of its own, flushed at the start, so tests never see other messages.
 TEST_REDIS_DB = int(os.environ.get("EVSTUDY_TEST_REDIS_DB", "15"))
 

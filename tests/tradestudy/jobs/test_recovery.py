@@ -6,7 +6,7 @@ import uuid
 import pytest
 from django.utils import timezone
 
-from tests.jobs.conftest import DEAD_PID
+from tests.tradestudy.jobs.conftest import DEAD_PID
 from tradestudy.jobs import claims, transport
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.models import Run

@@ -9,7 +9,7 @@ from django.conf import settings
 
 from tradestudy.architectures.services import architecture_from_spec
 
-FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "vehicles"
+FIXTURES = Path(__file__).resolve().parents[3] / "fixtures" / "vehicles"
 # A pid no process has (pid_max is at most 2**22 on Linux).
 DEAD_PID = 2**22 + 1
 
@@ -29,7 +29,11 @@ def architecture(db):
 def celery_broker(transactional_db):
     """Dispatch through the test Redis database (skips without REDIS_URL or PostgreSQL)."""
     from evstudy import celery_app
-    from tests.jobs.celery_workers import test_database_url, test_redis_url, use_test_broker
+    from tests.tradestudy.jobs.celery_workers import (
+        test_database_url,
+        test_redis_url,
+        use_test_broker,
+    )
 
     url = test_redis_url()
     test_database_url()
@@ -43,7 +47,7 @@ def celery_broker(transactional_db):
 @pytest.fixture
 def start_worker(celery_broker, tmp_path):
     """Start a real worker: ``start_worker("w1", concurrency=1, SETTING="value")``."""
-    from tests.jobs.celery_workers import Worker
+    from tests.tradestudy.jobs.celery_workers import Worker
 
     started = []
 

@@ -11,9 +11,9 @@ from django.utils import timezone
 
 from simcore.logdata import parse_log_csv
 from simcore.parameters import with_values
-from tests.jobs.celery_workers import wait_until
-from tests.jobs.conftest import DEAD_PID
 from tests.logged_drives import log_csv
+from tests.tradestudy.jobs.celery_workers import wait_until
+from tests.tradestudy.jobs.conftest import DEAD_PID
 from tradestudy.calibration import services as calibration_services
 from tradestudy.jobs import claims, transport
 from tradestudy.models import Architecture, CalibrationJob, ValidationRun

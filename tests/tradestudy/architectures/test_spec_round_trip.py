@@ -11,7 +11,7 @@ from tests.tradestudy.conftest import INTERFACES_EXAMPLE
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture
 
-VEHICLES_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "vehicles"
+VEHICLES_DIR = Path(__file__).resolve().parents[3] / "fixtures" / "vehicles"
 
 MINIMAL_RWD = {
     "schema": "vehicle-spec/1",

@@ -8,7 +8,7 @@ import pytest
 from django.db import transaction
 from django.utils import timezone
 
-from tests.jobs.conftest import DEAD_PID
+from tests.tradestudy.jobs.conftest import DEAD_PID
 from tradestudy.jobs import claims, transport
 from tradestudy.jobs import runs as run_jobs
 from tradestudy.jobs.runner import InProcessRunner
