@@ -23,14 +23,15 @@ from tradestudy.models import IdempotencyKey
 
 HEADER = "Idempotency-Key"
 MAX_LENGTH = 255
-# endpoint -> the IdempotencyKey field holding the job it created
-JOB_FIELDS = {
-    "runs": "run",
-    "studies": "study",
-    "sweeps": "sweep",
-    "validations": "validation",
-    "calibrations": "calibration",
-}
+
+
+def job_field(job: Any):
+    """The IdempotencyKey foreign key that holds a job of this model (one per submittable
+    model: the model's own foreign keys are the list, kept nowhere else)."""
+    for field in IdempotencyKey._meta.get_fields():
+        if field.many_to_one and field.name != "user" and isinstance(job, field.related_model):
+            return field
+    raise TypeError(f"an Idempotency-Key cannot hold a {type(job).__name__}")
 
 
 class KeyReused(exceptions.APIException):
@@ -46,7 +47,12 @@ def fingerprint(data: Any) -> str:
 def _replay(record: IdempotencyKey, endpoint: str, digest: str):
     if record.endpoint != endpoint or record.fingerprint != digest:
         raise KeyReused()
-    return getattr(record, JOB_FIELDS[endpoint])
+    jobs = (
+        getattr(record, f.name)
+        for f in IdempotencyKey._meta.get_fields()
+        if f.many_to_one and f.name != "user" and getattr(record, f.attname) is not None
+    )
+    return next(jobs)
 
 
 def submit_once(
@@ -81,6 +87,7 @@ def submit_once(
             response["Idempotent-Replayed"] = "true"
             return response
         job = submit()
-        setattr(record, JOB_FIELDS[endpoint], job)
-        record.save(update_fields=[JOB_FIELDS[endpoint]])
+        field = job_field(job)
+        setattr(record, field.name, job)
+        record.save(update_fields=[field.name])
         return respond(job)

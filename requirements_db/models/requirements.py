@@ -14,6 +14,7 @@ from requirements_db.choices import (
     VerificationMethod,
     VModelLevel,
 )
+from requirements_db.scenarios import ScenarioNotFoundError, scenario_path
 
 METRIC_CHOICES = [(metric, metric) for metric in METRICS]
 
@@ -208,8 +209,6 @@ class TestCase(MeasurableMixin):
         if not isinstance(signals, list) or not all(isinstance(s, str) for s in signals):
             raise ValidationError({"required_signals": "must be a list of signal names"})
         if self.scenario:
-            from requirements_db.scenarios import ScenarioNotFoundError, scenario_path
-
             try:
                 scenario_path(self.scenario)
             except ScenarioNotFoundError as exc:

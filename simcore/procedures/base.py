@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..breakdown import loss_breakdown, penalised_cost_j, unit_idle_s, unit_switches
-from ..cycles import Cycle
+from ..cycles import Cycle, trace_from_points
 from ..errors import SimcoreInputError
 from ..registry import Registry
 from ..result import SimResult
@@ -23,7 +23,7 @@ from ..simulate import simulate
 from ..spec import VehicleSpec
 from ..strategies import STRATEGIES, make_strategy
 from ..strategies.global_optimum import run_global_optimum
-from ..units import J_PER_KWH, KWH_PER_GALLON_EQUIVALENT, MILE_M, MPS_TO_MPH
+from ..units import J_PER_KWH, KWH_PER_GALLON_EQUIVALENT, MILE_M, MPH_TO_MPS, MPS_TO_MPH
 from ..vehicle import Vehicle
 
 PROCEDURES = Registry("test", instances=True)
@@ -37,6 +37,23 @@ LOWER, HIGHER = "lower", "higher"
 CRUISE_STEP_S = 0.1
 EVENT_STEP_S = 0.01
 STEP_EDGE_S = 1e-6
+
+
+LAUNCH_S = 20.0  # the launch tests' reference steps 0 -> 90 mph here
+
+
+def launch(vehicle: Vehicle, strategy: str, regen: bool, target_mps: float, name: str):
+    """Full pedal from standstill (the reference steps 0 -> 90 mph at :data:`LAUNCH_S`), run
+    until the vehicle reaches ``target_mps``; the run's SimResult."""
+    t = grid((0.0, LAUNCH_S, CRUISE_STEP_S), (LAUNCH_S, LAUNCH_S + 40.0, EVENT_STEP_S))
+    trace = [(LAUNCH_S, 0.0), (LAUNCH_S + STEP_EDGE_S, 90 * MPH_TO_MPS)]
+    return simulate(
+        vehicle,
+        trace_from_points(name, trace, t),
+        make_strategy(strategy),
+        regen,
+        stop=lambda k, v, x: v >= target_mps,
+    )
 
 
 @dataclass(frozen=True)

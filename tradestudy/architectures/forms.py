@@ -9,6 +9,7 @@ from django.forms.models import construct_instance
 import simcore
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from evstudy.projects.models import unique_in_project
+from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.spec import SCHEMA
 from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
 from tradestudy.comparison import TRACE_CYCLES
@@ -135,8 +136,6 @@ class FastsimImportForm(ProjectChoiceMixin, forms.Form):
         return cleaned
 
     def clean_file(self):
-        from simcore.fastsim_import import parse_fastsim_yaml
-
         upload = self.cleaned_data["file"]
         text = read_text(upload)
         try:

@@ -8,18 +8,16 @@ attempts) and freeze the architecture's spec when they are queued.
 
 from __future__ import annotations
 
-import uuid
-
 import numpy as np
 from django.conf import settings
 from django.db import models
 
 from evstudy.projects.models import project_field
 from simcore.logdata import LoggedDrive
-from tradestudy.choices import RunStatus, validate_strategy
 
 from .architecture import Architecture
-from .studies import PROGRESS_VALIDATORS, RunSeries
+from .jobs import Job
+from .studies import RunSeries
 
 
 class DriveLog(models.Model):
@@ -87,44 +85,7 @@ class DriveLog(models.Model):
         )
 
 
-class AnalysisJob(models.Model):
-    """What a validation and a calibration job share: the job state and the claim protocol's
-    fields (see tradestudy.jobs), the spec frozen at submission and the controller overrides."""
-
-    id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
-    strategy = models.CharField(
-        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
-    )
-    regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
-    status = models.CharField(
-        max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
-    )
-    progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
-    error = models.TextField(blank=True)
-    spec = models.JSONField(help_text="the architecture's vehicle-spec/1 document when queued")
-    simcore_version = models.CharField(max_length=50, blank=True)
-    created_at = models.DateTimeField(auto_now_add=True)
-    started_at = models.DateTimeField(null=True, blank=True)
-    finished_at = models.DateTimeField(null=True, blank=True)
-    wall_time_s = models.FloatField(null=True, blank=True)
-    attempts = models.PositiveSmallIntegerField(default=0, help_text="claims so far")
-    claim_token = models.UUIDField(null=True, blank=True, editable=False)
-    claimed_at = models.DateTimeField(null=True, blank=True)
-    worker = models.CharField(max_length=200, blank=True)
-    created_by = models.ForeignKey(
-        settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
-    )
-
-    class Meta:
-        abstract = True
-        ordering = ["-created_at"]
-
-    @property
-    def is_finished(self) -> bool:
-        return self.status in (RunStatus.SUCCEEDED, RunStatus.FAILED)
-
-
-class ValidationRun(AnalysisJob):
+class ValidationRun(Job):
     """The architecture run on a logged drive's speed trace, compared signal by signal.
 
     ``results`` is simcore.validation's ValidationResult.to_dict without the overlays; the
@@ -144,7 +105,7 @@ class ValidationRun(AnalysisJob):
 
     project_path = "architecture__project"
 
-    class Meta(AnalysisJob.Meta):
+    class Meta(Job.Meta):
         constraints = [
             models.CheckConstraint(
                 condition=models.Q(progress__gte=0, progress__lte=100),
@@ -166,7 +127,7 @@ class ValidationRun(AnalysisJob):
         return RunSeries.unpack(self.overlays, self.overlay_names)
 
 
-class CalibrationJob(AnalysisJob):
+class CalibrationJob(Job):
     """A fit of whitelisted spec parameters to logged drives or measured cycle results.
 
     ``targets`` are as submitted, logs by DriveLog id (``{"log": 3, "signals": [...], "sigma":
@@ -200,7 +161,7 @@ class CalibrationJob(AnalysisJob):
 
     project_path = "architecture__project"
 
-    class Meta(AnalysisJob.Meta):
+    class Meta(Job.Meta):
         constraints = [
             models.CheckConstraint(
                 condition=models.Q(progress__gte=0, progress__lte=100),

@@ -14,7 +14,6 @@ import uuid
 import numpy as np
 from django.conf import settings
 from django.core.exceptions import ValidationError
-from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
 from evstudy.projects.models import project_field, unique_in_project
@@ -24,12 +23,10 @@ from tradestudy.choices import (
     RunStatus,
     test_names,
     validate_run_test,
-    validate_strategy,
 )
 
 from .architecture import Architecture
-
-PROGRESS_VALIDATORS = [MinValueValidator(0), MaxValueValidator(100)]
+from .jobs import PROGRESS_VALIDATORS, Job
 
 
 class Study(models.Model):
@@ -100,15 +97,9 @@ class Study(models.Model):
         return (self.finished_at - self.started_at).total_seconds()
 
 
-class Run(models.Model):
-    """One simulation of one architecture on one test.
+class Run(Job):
+    """One simulation of one architecture on one test (a :class:`Job`)."""
 
-    ``attempts``, ``claim_token``, ``claimed_at`` and ``worker`` belong to the claim protocol of
-    tradestudy.jobs: every claim draws a new token, and only the holder of the current token
-    may report progress or store results.
-    """
-
-    id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
     study = models.ForeignKey(
         Study, on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
     )
@@ -136,42 +127,11 @@ class Run(models.Model):
         blank=True,
         help_text="the cycle as simulated: name, time_s, speed_mps, grade (frozen at submission)",
     )
-    strategy = models.CharField(
-        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
-    )
-    regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
-    status = models.CharField(
-        max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
-    )
-    progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
-    created_at = models.DateTimeField(auto_now_add=True)
-    started_at = models.DateTimeField(null=True, blank=True)
-    finished_at = models.DateTimeField(null=True, blank=True)
-    wall_time_s = models.FloatField(
-        null=True, blank=True, help_text="start of the last attempt to finish, s"
-    )
-    error = models.TextField(blank=True)
     results = models.JSONField(null=True, blank=True, help_text="simcore's figures for the test")
-    spec = models.JSONField(help_text="the vehicle-spec/1 document as simulated")
-    simcore_version = models.CharField(max_length=50, blank=True)
-    attempts = models.PositiveSmallIntegerField(default=0, help_text="claims so far")
-    claim_token = models.UUIDField(null=True, blank=True, editable=False)
-    claimed_at = models.DateTimeField(null=True, blank=True)
-    worker = models.CharField(
-        max_length=200, blank=True, help_text="host:pid of the process holding the claim"
-    )
-    created_by = models.ForeignKey(
-        settings.AUTH_USER_MODEL,
-        on_delete=models.SET_NULL,
-        null=True,
-        blank=True,
-        related_name="+",
-    )
 
     project_path = "architecture__project"
 
-    class Meta:
-        ordering = ["-created_at"]
+    class Meta(Job.Meta):
         constraints = [
             models.CheckConstraint(
                 condition=models.Q(progress__gte=0, progress__lte=100),
@@ -194,10 +154,6 @@ class Run(models.Model):
         super().clean()
         if (self.test == CYCLE_TEST) != (self.cycle_trace is not None):
             raise ValidationError({"cycle": "a run has a cycle exactly when its test is 'cycle'"})
-
-    @property
-    def is_finished(self) -> bool:
-        return self.status in (RunStatus.SUCCEEDED, RunStatus.FAILED)
 
 
 class RunSeries(models.Model):

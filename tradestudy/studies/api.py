@@ -199,23 +199,16 @@ class StudyViewSet(
             errors = access.check_same_project(project, {"architectures": data["architectures"]})
             if errors:
                 raise ValidationError(errors)
-            name = data.get("name") or f"API study {uuid.uuid4().hex[:8]}"
-            if Study.objects.filter(project_id=project, name=name).exists():
-                raise ValidationError({"name": ["a study with this name exists in the project"]})
-            study = Study(
+            return study_services.create_study(
                 project_id=project,
-                name=name,
+                name=data.get("name") or f"API study {uuid.uuid4().hex[:8]}",
+                architectures=data["architectures"],
+                tests=data["tests"],
+                strategies=data["strategies"],
+                regen_options=data["regen"],
                 description=data["description"],
-                tests=list(dict.fromkeys(data["tests"])),
-                strategies=list(dict.fromkeys(data["strategies"])),
-                regen_options=list(dict.fromkeys(data["regen"])),
-                created_by=request.user,
+                user=request.user,
             )
-            study.full_clean()
-            study.save()
-            study.architectures.set(data["architectures"])
-            study_services.submit_study(study, user=request.user)
-            return study
 
         return submit_once(request, "studies", submit, self._accepted)
 

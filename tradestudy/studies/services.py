@@ -24,6 +24,37 @@ from tradestudy.models import (
 )
 
 
+def create_study(
+    *,
+    project_id: int,
+    name: str,
+    architectures: Iterable[Architecture],
+    tests: Iterable[str],
+    strategies: Iterable[str] = (),
+    regen_options: Iterable[bool] = (),
+    description: str = "",
+    user: Any = None,
+) -> Study:
+    """A new study, validated as the model validates every study (a name of its own in the
+    project, known tests and strategies), saved with its architectures and its runs queued; a
+    refused study (ValidationError naming the field) leaves nothing behind."""
+    study = Study(
+        project_id=project_id,
+        name=name,
+        description=description,
+        tests=list(dict.fromkeys(tests)),
+        strategies=list(dict.fromkeys(strategies)),
+        regen_options=list(dict.fromkeys(regen_options)),
+        created_by=user if getattr(user, "is_authenticated", False) else None,
+    )
+    study.full_clean()
+    with transaction.atomic():
+        study.save()
+        study.architectures.set(architectures)
+        submit_study(study, user=user)
+    return study
+
+
 def submit_study(
     study: Study,
     *,

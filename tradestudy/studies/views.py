@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from django.contrib.auth.decorators import login_required
-from django.db import transaction
 from django.shortcuts import get_object_or_404, redirect, render
 from django.urls import reverse
 
@@ -33,12 +32,17 @@ def study_new(request):
     if request.method == "POST":
         form = StudyForm(request.POST, user=request.user)
         if form.is_valid():
-            with transaction.atomic():
-                study = form.save(commit=False)
-                study.created_by = request.user
-                study.save()
-                form.save_m2m()
-                study_services.submit_study(study, user=request.user)
+            data = form.cleaned_data
+            study = study_services.create_study(
+                project_id=form.instance.project_id,
+                name=data["name"],
+                architectures=data["architectures"],
+                tests=form.instance.tests,
+                strategies=form.instance.strategies,
+                regen_options=form.instance.regen_options,
+                description=data.get("description", ""),
+                user=request.user,
+            )
             return redirect("tradestudy:study-detail", study.uuid)
     else:
         form = StudyForm(

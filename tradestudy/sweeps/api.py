@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import uuid
 
-from django.db import transaction
+from django.core.exceptions import ValidationError as DjangoValidationError
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import (
     OpenApiParameter,
@@ -247,11 +247,10 @@ class SweepViewSet(
     def submit(self, request, pk=None):
         """Queue the runs of a sweep defined but never submitted (a shipped example)."""
         sweep = self.get_object()
-        with transaction.atomic():
-            locked = Sweep.objects.select_for_update().get(pk=sweep.pk)
-            if locked.submitted_at is not None or locked.runs.exists():
-                raise ValidationError({"detail": "this sweep was submitted already"})
-            sweep_services.submit_sweep(locked, user=request.user)
+        try:
+            sweep_services.submit_defined(sweep, user=request.user)
+        except DjangoValidationError as exc:
+            raise ValidationError({"detail": exc.messages[0]}) from None
         return self._accepted(sweep)
 
     @extend_schema(

@@ -194,6 +194,17 @@ def submit_sweep(sweep: Sweep, *, user: Any = None) -> list[Run]:
     return runs
 
 
+def submit_defined(sweep: Sweep, *, user: Any = None) -> Sweep:
+    """Queue the runs of a sweep defined but never submitted (a shipped example), once: the row
+    is locked, and a sweep submitted already is refused (ValidationError)."""
+    with transaction.atomic():
+        locked = Sweep.objects.select_for_update(of=("self",)).get(pk=sweep.pk)
+        if locked.submitted_at is not None or locked.runs.exists():
+            raise ValidationError("this sweep was submitted already")
+        submit_sweep(locked, user=user)
+    return locked
+
+
 def run_sweep_inline(sweep: Sweep) -> tuple[int, int]:
     """Run every point of a sweep in this process; (runs, failed)."""
     runs = queue_sweep(sweep)

@@ -218,12 +218,11 @@ def sweep_detail(request, uuid):
 @require_POST
 def sweep_submit(request, uuid):
     """Queue the runs of a sweep defined but never submitted (a shipped example)."""
-    with transaction.atomic():
-        sweeps_ = Sweep.objects.select_for_update(of=("self",)).select_related("architecture")
-        sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
-        access.require_object(request.user, sweep, access.WRITE, "running the sweep")
-        if sweep.submitted_at is not None or sweep.runs.exists():
-            messages.info(request, "this sweep was submitted already")
-        else:
-            sweep_services.submit_sweep(sweep, user=request.user)
+    sweeps_ = Sweep.objects.select_related("architecture")
+    sweep = get_object_or_404(access.visible(sweeps_, request.user), uuid=uuid)
+    access.require_object(request.user, sweep, access.WRITE, "running the sweep")
+    try:
+        sweep_services.submit_defined(sweep, user=request.user)
+    except ValidationError as exc:
+        messages.info(request, exc.messages[0])
     return redirect("tradestudy:sweep-detail", uuid)
