@@ -1,6 +1,6 @@
 """The registry of job kinds: what the claim protocol needs to know of each.
 
-A kind names its model (a :class:`tradestudy.models.jobs.Job`: status, progress, claim token,
+A kind names its model (a :class:`tradestudy.jobs.models.Job`: status, progress, claim token,
 attempts), what executes a claim of it, the model fields of the rows its status feeds (a run's
 study and sweep) and what refreshes them. The modules that define a kind register it
 (:mod:`tradestudy.jobs.runs`, :mod:`tradestudy.validation.services`,

@@ -1,9 +1,11 @@
-"""Models of the tradestudy app, one module per concern."""
+"""The models of the tradestudy app: each feature's ``models`` module, gathered here, where
+Django (and every ``from tradestudy.models import ...``) finds them."""
 
-from .analysis import CalibrationJob, DriveLog, ValidationRun
-from .architecture import Architecture
-from .library import Battery, DriveCycle, DriveUnit, VehicleBody
-from .risk import (
+from tradestudy.architectures.models import Architecture
+from tradestudy.calibration.models import CalibrationJob
+from tradestudy.jobs.models import IdempotencyKey, Job, Run, RunSeries
+from tradestudy.library.models import Battery, DriveCycle, DriveUnit, VehicleBody
+from tradestudy.risk.models import (
     RiskCase,
     RiskMatrix,
     RiskRating,
@@ -11,8 +13,9 @@ from .risk import (
     TradeOffMatrix,
     TradeOffScore,
 )
-from .studies import IdempotencyKey, Run, RunSeries, Study
-from .sweeps import Sweep
+from tradestudy.studies.models import Study
+from tradestudy.sweeps.models import Sweep
+from tradestudy.validation.models import DriveLog, ValidationRun
 
 __all__ = [
     "Architecture",
@@ -22,6 +25,7 @@ __all__ = [
     "DriveLog",
     "DriveUnit",
     "IdempotencyKey",
+    "Job",
     "RiskCase",
     "RiskMatrix",
     "RiskRating",

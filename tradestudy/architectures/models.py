@@ -12,9 +12,8 @@ from evstudy.projects.models import project_field, unique_in_project
 from simcore.errors import SpecError
 from simcore.spec import SCHEMA, SCHEMA_ID, parse_spec
 from tradestudy.choices import Axle, DriveUnitOrder
+from tradestudy.library.models import Battery, DriveUnit, VehicleBody
 from tradestudy.spec_fields import extra_field, notes_field, split_error_path
-
-from .library import Battery, DriveUnit, VehicleBody
 
 
 class Architecture(models.Model):

@@ -13,10 +13,9 @@ import uuid
 from django.conf import settings
 from django.db import models
 
+from tradestudy.architectures.models import Architecture
 from tradestudy.choices import RunStatus, validate_strategy
-
-from .architecture import Architecture
-from .studies import PROGRESS_VALIDATORS
+from tradestudy.studies.models import PROGRESS_VALIDATORS
 
 
 class Sweep(models.Model):

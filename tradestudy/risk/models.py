@@ -7,9 +7,8 @@ from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
 from evstudy.projects.models import project_field, unique_in_project
+from tradestudy.architectures.models import Architecture
 from tradestudy.choices import CriterionKind, Direction, Normalisation, RiskCategory
-
-from .architecture import Architecture
 
 RATING_VALIDATORS = [MinValueValidator(1), MaxValueValidator(10)]
 

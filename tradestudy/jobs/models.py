@@ -1,10 +1,5 @@
-"""Studies and runs: the job rows the simulation pipeline works on.
-
-A run freezes the spec it was asked for and records the simcore version that ran it, so its
-results stay attached to the exact document simulated even if the architecture is edited later.
-The database is the source of truth for job state; the broker only carries run ids (see
-tradestudy.jobs for the claim protocol).
-"""
+"""The job models: the abstract Job (what a run, a validation and a calibration share), a
+simulation Run with its time series (RunSeries), and the Idempotency-Key of a submission."""
 
 from __future__ import annotations
 
@@ -14,94 +9,68 @@ import uuid
 import numpy as np
 from django.conf import settings
 from django.core.exceptions import ValidationError
+from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
-from evstudy.projects.models import project_field, unique_in_project
-from simcore.strategies import STRATEGIES
+from tradestudy.architectures.models import Architecture
 from tradestudy.choices import (
     CYCLE_TEST,
     RunStatus,
-    test_names,
     validate_run_test,
+    validate_strategy,
 )
 
-from .architecture import Architecture
-from .jobs import PROGRESS_VALIDATORS, Job
+PROGRESS_VALIDATORS = [MinValueValidator(0), MaxValueValidator(100)]
 
 
-class Study(models.Model):
-    """Architectures x tests x strategies x regen settings; each combination is one run.
+class Job(models.Model):
+    """What every job (a run, a validation, a calibration) is: its state, the claim protocol's
+    fields (tradestudy.jobs: every claim draws a new token, and only the holder of the current
+    token may report progress or store results), the spec frozen at submission and the
+    controller overrides."""
 
-    ``status`` and ``progress`` are kept up to date from the runs by
-    tradestudy.jobs.refresh_study (progress is the share of runs finished).
-    """
-
-    uuid = models.UUIDField(default=uuid.uuid4, unique=True, editable=False)
-    name = models.CharField(max_length=200, help_text="unique in the project")
-    description = models.TextField(blank=True)
-    architectures = models.ManyToManyField(Architecture, related_name="studies")
-    tests = models.JSONField(default=list, blank=True, help_text='test names, e.g. ["udds"]')
-    strategies = models.JSONField(
-        default=list, blank=True, help_text="strategy names; empty: each spec's own strategy"
+    id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
+    strategy = models.CharField(
+        max_length=10, validators=[validate_strategy], blank=True, help_text="blank: the spec's own"
     )
-    regen_options = models.JSONField(
-        default=list, blank=True, help_text="[true, false]; empty: each spec's own setting"
-    )
+    regen = models.BooleanField(null=True, blank=True, help_text="blank: the spec's own")
     status = models.CharField(
         max_length=20, choices=RunStatus, default=RunStatus.QUEUED, db_index=True
     )
     progress = models.PositiveSmallIntegerField(default=0, validators=PROGRESS_VALIDATORS)
+    error = models.TextField(blank=True)
+    spec = models.JSONField(help_text="the vehicle-spec/1 document as simulated")
     simcore_version = models.CharField(max_length=50, blank=True)
-    created_by = models.ForeignKey(
-        settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True
-    )
     created_at = models.DateTimeField(auto_now_add=True)
     started_at = models.DateTimeField(null=True, blank=True)
     finished_at = models.DateTimeField(null=True, blank=True)
-
-    project = project_field()
-
-    project_path = "project"
+    wall_time_s = models.FloatField(
+        null=True, blank=True, help_text="start of the last attempt to finish, s"
+    )
+    attempts = models.PositiveSmallIntegerField(default=0, help_text="claims so far")
+    claim_token = models.UUIDField(null=True, blank=True, editable=False)
+    claimed_at = models.DateTimeField(null=True, blank=True)
+    worker = models.CharField(
+        max_length=200, blank=True, help_text="host:pid of the process holding the claim"
+    )
+    created_by = models.ForeignKey(
+        settings.AUTH_USER_MODEL, on_delete=models.SET_NULL, null=True, blank=True, related_name="+"
+    )
 
     class Meta:
-        ordering = ["-created_at", "name"]
-        verbose_name_plural = "studies"
-        constraints = [
-            models.UniqueConstraint(fields=["project", "name"], name="study_name_per_project"),
-            models.CheckConstraint(
-                condition=models.Q(progress__gte=0, progress__lte=100),
-                name="study_progress_0_100",
-            ),
-        ]
-
-    def __str__(self) -> str:
-        return self.name
-
-    def clean(self) -> None:
-        super().clean()
-        unique_in_project(self, "name")
-        tests = self.tests if isinstance(self.tests, list) else None
-        if tests is None or any(t not in test_names() for t in tests):
-            raise ValidationError({"tests": f"must be a list of {', '.join(test_names())}"})
-        strategies = self.strategies if isinstance(self.strategies, list) else None
-        if strategies is None or any(s not in STRATEGIES for s in strategies):
-            raise ValidationError({"strategies": f"must be a list of {', '.join(STRATEGIES)}"})
-        regen = self.regen_options if isinstance(self.regen_options, list) else None
-        if regen is None or any(not isinstance(r, bool) for r in regen):
-            raise ValidationError({"regen_options": "must be a list of true/false"})
+        abstract = True
+        ordering = ["-created_at"]
 
     @property
-    def wall_time_s(self) -> float | None:
-        if self.started_at is None or self.finished_at is None:
-            return None
-        return (self.finished_at - self.started_at).total_seconds()
+    def is_finished(self) -> bool:
+        return self.status in (RunStatus.SUCCEEDED, RunStatus.FAILED)
 
 
 class Run(Job):
     """One simulation of one architecture on one test (a :class:`Job`)."""
 
     study = models.ForeignKey(
-        Study, on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
+        "tradestudy.Study", on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
     )
     sweep = models.ForeignKey(
         "tradestudy.Sweep", on_delete=models.CASCADE, null=True, blank=True, related_name="runs"
@@ -221,7 +190,7 @@ class IdempotencyKey(models.Model):
     fingerprint = models.CharField(max_length=64, help_text="SHA-256 of the request body")
     run = models.ForeignKey(Run, on_delete=models.CASCADE, null=True, blank=True, related_name="+")
     study = models.ForeignKey(
-        Study, on_delete=models.CASCADE, null=True, blank=True, related_name="+"
+        "tradestudy.Study", on_delete=models.CASCADE, null=True, blank=True, related_name="+"
     )
     sweep = models.ForeignKey(
         "tradestudy.Sweep", on_delete=models.CASCADE, null=True, blank=True, related_name="+"

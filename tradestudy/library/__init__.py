@@ -1,0 +1,1 @@
+"""The library: the drive units, bodies, batteries and drive cycles architectures use."""

@@ -1,0 +1,1 @@
+"""Studies: the runs of every combination of architectures, tests, strategies and regen."""

@@ -1,0 +1,1 @@
+"""Sweeps: an architecture varied over one to three spec parameters, with a Pareto front."""

@@ -1,0 +1,1 @@
+"""Model validation: an architecture run on a logged drive, compared signal by signal."""
