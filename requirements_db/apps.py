@@ -16,4 +16,5 @@ class RequirementsDbConfig(AppConfig):
         from . import history, validation_evidence
 
         history.connect()
-        PAGE_SECTIONS.append(validation_evidence.evidence_section)
+        if validation_evidence.evidence_section not in PAGE_SECTIONS:  # ready() may run twice
+            PAGE_SECTIONS.append(validation_evidence.evidence_section)

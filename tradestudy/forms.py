@@ -37,14 +37,9 @@ def regen_value(raw: str) -> bool | None:
     return {"on": True, "off": False}.get(raw or "")
 
 
-def read_text(upload) -> str:
-    """The text of an uploaded file (evstudy.uploads); the field's error otherwise."""
-    return form_text(upload)
-
-
 def parse_log_upload(upload, name: str = ""):
     """The uploaded CSV as a LoggedDrive; ValidationError saying the line at fault."""
-    text = read_text(upload)
+    text = form_text(upload)
     try:
         return parse_log_csv(text, name=name or upload.name or "log")
     except LogDataError as exc:

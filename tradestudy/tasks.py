@@ -10,8 +10,7 @@ from __future__ import annotations
 from celery import shared_task
 from celery.signals import worker_ready
 
-from tradestudy.jobs import transport
-from tradestudy.jobs.claims import process
+from tradestudy.jobs import claims, transport
 
 RETRY_CAP_S = 60.0
 
@@ -25,7 +24,7 @@ RETRY_CAP_S = 60.0
 )
 def run_simulation(self, run_id: str) -> None:
     """Claim the run, simulate it, store results or the error (all in tradestudy.jobs)."""
-    outcome = process(run_id)
+    outcome = claims.process(run_id)
     if outcome.retry_after_s is not None:
         # The run is held by an attempt that may still be alive: look again when its claim
         # would be stale (at most a minute ahead, so the delayed message is never held past
@@ -43,7 +42,7 @@ def run_simulation(self, run_id: str) -> None:
 def run_job(self, kind: str, job_id: str) -> None:
     """A validation or calibration job (tradestudy.jobs.kinds): the same claim, execute and retry as
     run_simulation."""
-    outcome = process(job_id, kind)
+    outcome = claims.process(job_id, kind)
     if outcome.retry_after_s is not None:
         raise self.retry(countdown=min(outcome.retry_after_s, RETRY_CAP_S))
 

@@ -248,11 +248,11 @@ def run_test(
         return out
     if test == CYCLE and cycle is None:
         raise SimcoreInputError("test 'cycle' needs a cycle")
-    started = time.perf_counter()
     if proc is not None and proc.kind == COMPOSITE:
         parts = {p: run_test(spec, p, strategy, regen) for p in proc.parts}
         return combined(proc, parts, strategy, regen)
     vehicle = Vehicle(spec)
+    started = time.perf_counter()
     if test == CYCLE:
         out = energy_cycle(vehicle, strategy, regen, cycle)
     else:

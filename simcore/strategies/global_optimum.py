@@ -31,7 +31,7 @@ _GO_SOLVERS: dict = {}
 @STRATEGIES.register
 class GlobalOptimal(Strategy):
     """GO: replays a split sequence planned over the whole cycle (non-causal); built and run by
-    :func:`simcore.optimal.run_global_optimum`, energy cycles only."""
+    :func:`simcore.strategies.global_optimum.run_global_optimum`, energy cycles only."""
 
     name = "GO"
     label = "Global optimum"

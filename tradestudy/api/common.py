@@ -14,7 +14,6 @@ from rest_framework.response import Response
 
 from evstudy.api.filters import Filter
 from evstudy.api.idempotency import HEADER as IDEMPOTENCY_HEADER
-from evstudy.uploads import api_text
 from simcore.errors import SpecError
 from simcore.logdata import LogDataError, parse_log_csv
 from simcore.procedures import refusal
@@ -115,11 +114,6 @@ LINKS_SCHEMA = {"type": "object", "additionalProperties": {"type": "string"}}
 ARCHITECTURES_WITH_PARTS = Architecture.objects.select_related(
     "body", "battery", "front_drive_unit", "rear_drive_unit"
 )
-
-
-def read_upload(upload, field: str = "file") -> str:
-    """The text of an uploaded file (evstudy.uploads); 400 naming ``field`` otherwise."""
-    return api_text(upload, field)
 
 
 def parse_log(text: str, name: str, field: str):

@@ -9,11 +9,11 @@ from django.forms.models import construct_instance
 import simcore
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
 from evstudy.projects.models import unique_in_project
+from evstudy.uploads import form_text
 from simcore.fastsim_import import parse_fastsim_yaml
 from simcore.spec import SCHEMA
 from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
 from tradestudy.comparison import TRACE_CYCLES
-from tradestudy.forms import read_text
 from tradestudy.models import Architecture
 
 REGEN_CHOICES = [("on", "regen on"), ("off", "regen off")]
@@ -137,7 +137,7 @@ class FastsimImportForm(ProjectChoiceMixin, forms.Form):
 
     def clean_file(self):
         upload = self.cleaned_data["file"]
-        text = read_text(upload)
+        text = form_text(upload)
         try:
             self.document = parse_fastsim_yaml(text, source=upload.name or "")
         except simcore.SimcoreInputError as exc:

@@ -248,4 +248,4 @@ def execute_calibration(claim: Claim) -> bool:
         return finish(CalibrationJob, claim, error=f"the fitted architecture is refused: {exc}")
 
 
-register(JobKind("calibration", CalibrationJob, execute_calibration))
+register(JobKind("calibration", CalibrationJob, lambda claim: execute_calibration(claim)))

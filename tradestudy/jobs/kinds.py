@@ -35,4 +35,7 @@ def register(kind: JobKind) -> JobKind:
 
 def kind_of(model: type) -> JobKind:
     """The kind whose model is ``model``."""
-    return next(k for k in KINDS.values() if k.model is model)
+    for kind in KINDS.values():
+        if kind.model is model:
+            return kind
+    raise LookupError(f"no job kind is registered for {model.__name__}")

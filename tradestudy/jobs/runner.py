@@ -18,7 +18,7 @@ from typing import Any
 
 from django.db import close_old_connections, connections
 
-from tradestudy.jobs.claims import process, recover
+from tradestudy.jobs import claims
 
 logger = logging.getLogger(__name__)
 
@@ -48,7 +48,7 @@ class InProcessRunner:
         if not self._recovered:
             self._recovered = True
             try:
-                recover(self.submit, requeue_queued=True)
+                claims.recover(self.submit, requeue_queued=True)
             except Exception:  # a recovery problem must not stop new runs from running
                 logger.exception("recovering runs of a previous process failed")
             finally:
@@ -56,7 +56,7 @@ class InProcessRunner:
         while True:
             kind, run_id = self._queue.get()
             try:
-                outcome = process(run_id, kind)
+                outcome = claims.process(run_id, kind)
                 if outcome.retry_after_s is not None:
                     timer = threading.Timer(
                         outcome.retry_after_s, self.submit, args=([run_id], kind)

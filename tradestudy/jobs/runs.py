@@ -144,7 +144,7 @@ def simulate(
         figures[part] = out
         if done < len(parts):
             on_progress(min(99, 100 * done // len(parts)))
-    if len(parts) == 1:
+    if parts == (test,):  # a single test
         return json_safe(figures[test]), series
     strategy, regen = figures[parts[0]]["strategy"], figures[parts[0]]["regen"]
     if test != procedures.ALL:  # a composite (range): its parts' figures, combined
@@ -203,7 +203,7 @@ register(
     JobKind(
         "run",
         Run,
-        execute_claim,
+        lambda claim: execute_claim(claim),  # looked up when called
         parent_fields=("study_id", "sweep_id"),
         on_finished=lambda row: run_finished.send(sender=Run, row=row),
     )

@@ -8,13 +8,13 @@ from django.core.exceptions import ValidationError
 
 from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
+from evstudy.uploads import form_text
 from simcore.cycles import parse_cycle_csv
 from simcore.errors import CycleError
 from tradestudy.forms import (
     REGEN_OR_SPEC,
     STRATEGY_OR_SPEC,
     ArchitectureJobForm,
-    read_text,
     regen_value,
 )
 from tradestudy.library.cycles import cycle_values
@@ -44,7 +44,7 @@ class CycleUploadForm(ProjectChoiceMixin, forms.Form):
     def clean_file(self):
         upload = self.cleaned_data["file"]
         try:
-            self.cycle = parse_cycle_csv(read_text(upload), name=self.data.get("name") or "cycle")
+            self.cycle = parse_cycle_csv(form_text(upload), name=self.data.get("name") or "cycle")
         except CycleError as exc:
             raise ValidationError(str(exc)) from None
         return upload

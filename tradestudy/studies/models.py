@@ -28,7 +28,7 @@ class Study(models.Model):
     """Architectures x tests x strategies x regen settings; each combination is one run.
 
     ``status`` and ``progress`` are kept up to date from the runs by
-    tradestudy.jobs.refresh_study (progress is the share of runs finished).
+    tradestudy.studies.services.refresh_study (progress is the share of runs finished).
     """
 
     uuid = models.UUIDField(default=uuid.uuid4, unique=True, editable=False)

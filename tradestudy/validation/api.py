@@ -24,6 +24,7 @@ from evstudy.api.serializers import (
     target_project_id,
 )
 from evstudy.projects import access
+from evstudy.uploads import api_text
 from tradestudy.api.common import (
     ARCHITECTURES_WITH_PARTS,
     CSV_RESPONSE,
@@ -34,7 +35,6 @@ from tradestudy.api.common import (
     StrategyField,
     api_path,
     parse_log,
-    read_upload,
 )
 from tradestudy.choices import RunStatus
 from tradestudy.models import DriveLog, ValidationRun
@@ -158,9 +158,7 @@ class DriveLogViewSet(
         )
         serializer.is_valid(raise_exception=True)
         upload = serializer.validated_data["file"]
-        return self._created(
-            serializer.validated_data, read_upload(upload), upload.name or "log.csv"
-        )
+        return self._created(serializer.validated_data, api_text(upload), upload.name or "log.csv")
 
     @extend_schema(
         responses={
@@ -346,7 +344,7 @@ class ValidationViewSet(JobViewSet):
                 raise ValidationError(errors)
             if log is None:
                 upload = data.get("file")
-                text = read_upload(upload) if upload is not None else data["csv"]
+                text = api_text(upload) if upload is not None else data["csv"]
                 field = "file" if upload is not None else "csv"
                 name = data.get("name") or (upload.name if upload is not None else "") or "log"
                 log = validation_services.store_drive_log(

@@ -149,4 +149,4 @@ def shown_value(name: str, value: float) -> float:
     return value if name == "time_s" else float(f"{value:.7g}")
 
 
-register(JobKind("validation", ValidationRun, execute_validation))
+register(JobKind("validation", ValidationRun, lambda claim: execute_validation(claim)))
