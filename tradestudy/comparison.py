@@ -1,16 +1,15 @@
 """The architecture comparison: figures from stored runs, the strategy and range tables, and
 the chart specs of the comparison page (drawn in the browser by evstudy/web/static/web/charts.js).
 
-Figures come from succeeded runs only; for each architecture, test, strategy and regen setting
-the newest run counts. A test's figure for an architecture is the newest run with the spec's own
-strategy and regen setting (asked for explicitly or left to the spec). Time series stay in the
+Which run stands for each figure is tradestudy.figures's rule: the newest succeeded run of the
+architecture's current spec (never a sweep point); a stale run's figure is marked as stale and
+never wins a row. Time series stay in the
 database and are fetched by the page from the runs' series endpoint, so the page itself stays
 small; envelopes and pedal maps are computed here from simcore's drive-unit model.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -23,7 +22,7 @@ from simcore.spec import parse_spec
 from simcore.strategies import causal_strategies
 from simcore.units import MPH_TO_MPS, RPM_TO_RADPS
 from simcore.vehicle import Vehicle
-from tradestudy.choices import RunStatus
+from tradestudy.figures import ArchitectureFigures, figures_of
 from tradestudy.models import Architecture, Run
 
 # Every shipped test and its headline figures, from simcore's registry (simcore.procedures).
@@ -37,12 +36,9 @@ TABLE_STRATEGIES = causal_strategies()
 PEDAL_SPEEDS_MPH = (0, 30, 60, 90)
 SERIES_NAMES = "speed_mps,reference_mps,soc,axle_torque_front_nm,axle_torque_rear_nm"
 
-# (label, test, result key, unit, decimals) of every headline figure
-FIGURES = tuple(
-    (fig.label, proc.name, fig.key, fig.unit, fig.decimals)
-    for proc, fig in procedures.all_figures()
-    if fig.headline
-)
+# (procedure, figure) of every headline figure
+HEADLINE = tuple((proc, fig) for proc, fig in procedures.all_figures() if fig.headline)
+ENERGY_KEY = "energy_kwh_per_100mi"
 
 
 def _number(value: Any) -> float | None:
@@ -51,92 +47,22 @@ def _number(value: Any) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-@dataclass
-class ArchitectureRuns:
-    """The newest succeeded run of one architecture per (test, strategy, regen)."""
-
-    architecture: Architecture
-    runs: dict[tuple[str, str, bool | None], Run] = field(default_factory=dict)
-
-    def own(self, test: str) -> Run | None:
-        """The newest run of ``test`` with the spec's own strategy and regen setting."""
-        arch = self.architecture
-        candidates = [
-            run
-            for (t, strategy, regen), run in self.runs.items()
-            if t == test
-            and strategy in ("", arch.strategy)
-            and (regen is None or regen == arch.regen)
-        ]
-        return max(candidates, key=_finished, default=None)
-
-    def any(self, test: str) -> Run | None:
-        """The spec's own run of ``test`` or, failing that, the newest run of it at all."""
-        own = self.own(test)
-        if own is not None:
-            return own
-        candidates = [run for (t, _, _), run in self.runs.items() if t == test]
-        return max(candidates, key=_finished, default=None)
-
-    def figure(self, test: str, key: str) -> float | None:
-        run = self.own(test)
-        if run is not None:
-            return _number((run.results or {}).get(key))
-        # An "all" run holds every single test under its name.
-        whole = self.own("all")
-        if whole is not None:
-            part = (whole.results or {}).get(test) or {}
-            return _number(part.get(key))
-        return None
-
-    def strategy_run(self, cycle: str, strategy: str, regen: bool) -> Run | None:
-        run = self.runs.get((cycle, strategy, regen))
-        if (
-            run is None
-            and strategy == self.architecture.strategy
-            and regen == self.architecture.regen
-        ):
-            run = self.runs.get((cycle, "", None))
-        return run
-
-    def strategy_energy(self, cycle: str, strategy: str, regen: bool) -> float | None:
-        run = self.strategy_run(cycle, strategy, regen)
-        return _number((run.results or {}).get("energy_kwh_per_100mi")) if run else None
-
-
-def _finished(run: Run):
-    return (run.finished_at is not None, run.finished_at, run.created_at)
-
-
-def runs_by_architecture(architectures: list[Architecture]) -> list[ArchitectureRuns]:
-    """One query for every succeeded run of the architectures; the newest per combination."""
-    out = {arch.pk: ArchitectureRuns(arch) for arch in architectures}
-    runs = (
-        Run.objects.filter(architecture__in=architectures, status=RunStatus.SUCCEEDED)
-        .defer("spec")
-        .order_by("finished_at", "created_at")
-    )
-    for run in runs:
-        # Ordered oldest first: a newer run of the same combination replaces the older one.
-        out[run.architecture_id].runs[(run.test, run.strategy, run.regen)] = run
-    return [out[arch.pk] for arch in architectures]
-
-
 def missing_combinations(
-    table: list[ArchitectureRuns],
+    table: list[ArchitectureFigures],
 ) -> list[tuple[Architecture, str, str, bool | None]]:
-    """The runs the comparison lacks: every test with the spec's own settings, and the
-    strategy table's cycles for every strategy with regen on and off."""
+    """The runs the comparison lacks, a stale run counting as lacking: every test with the
+    spec's own settings, and the strategy table's cycles for every strategy with regen on and
+    off."""
     missing = []
     for entry in table:
         arch = entry.architecture
         for test in ALL_TESTS:
-            if entry.own(test) is None:
+            if not entry.standing(test).current:
                 missing.append((arch, test, "", None))
         for cycle in STRATEGY_CYCLES:
             for strategy in TABLE_STRATEGIES:
                 for regen in (True, False):
-                    if entry.strategy_energy(cycle, strategy, regen) is None:
+                    if not entry.standing(cycle, strategy, regen, key=ENERGY_KEY).current:
                         missing.append((arch, cycle, strategy, regen))
     return missing
 
@@ -175,58 +101,81 @@ def spec_rows(architectures: list[Architecture]) -> list[tuple[str, list[str]]]:
     return rows
 
 
-def figure_rows(table: list[ArchitectureRuns]) -> list[dict]:
+def _mark_best(cells: list[dict], better: str) -> None:
+    """Mark the best current value of a row (ties all marked); stale values never win."""
+    values = [c["value"] for c in cells if c["current"] and c["value"] is not None]
+    if better not in ("lower", "higher") or len(values) < 2:
+        return
+    best = min(values) if better == "lower" else max(values)
+    for c in cells:
+        c["best"] = c["current"] and c["value"] is not None and c["value"] == best
+
+
+def _deltas(cells: list[dict], baseline: int, decimals: int) -> None:
+    """Each value's difference from the baseline column's (both current)."""
+    base = None
+    if 0 <= baseline < len(cells) and cells[baseline]["current"]:
+        base = cells[baseline]["value"]
+    for index, c in enumerate(cells):
+        if base is None or not c["current"] or c["value"] is None or index == baseline:
+            continue
+        c["delta"] = f"{c['value'] - base:+,.{decimals}f}"
+
+
+def figure_rows(table: list[ArchitectureFigures], baseline: int = 0) -> list[dict]:
+    """The headline figures: one row per figure, one cell per architecture, the best current
+    value of each row marked and every value's delta from the baseline column."""
     rows = []
-    for label, test, key, unit, decimals in FIGURES:
-        values = [entry.figure(test, key) for entry in table]
+    for proc, fig in HEADLINE:
+        cells = [entry.figure(proc.name, fig.key).cell() for entry in table]
+        _mark_best(cells, fig.better)
+        _deltas(cells, baseline, fig.decimals)
         rows.append(
             {
-                "label": label,
-                "unit": unit,
-                "values": [None if v is None else round(v, decimals) for v in values],
-                "test": test,
+                "label": fig.label,
+                "unit": fig.unit,
+                "test": proc.name,
+                "key": fig.key,
+                "better": fig.better,
+                "cells": cells,
+                "values": [c["value"] for c in cells],
             }
         )
     return rows
 
 
-def strategy_table(table: list[ArchitectureRuns]) -> list[dict]:
+def strategy_table(table: list[ArchitectureFigures]) -> list[dict]:
     """Energy per strategy, cycle and regen setting, per architecture; rows without any
-    figure are left out."""
+    figure are left out. Each cell is a figure cell (stale ones marked)."""
     out = []
     for entry in table:
         rows = []
         for strategy in TABLE_STRATEGIES:
             cells = [
-                entry.strategy_energy(cycle, strategy, regen)
+                entry.figure(cycle, ENERGY_KEY, strategy, regen).cell()
                 for cycle in STRATEGY_CYCLES
                 for regen in (True, False)
             ]
-            if any(c is not None for c in cells):
-                rows.append(
-                    {
-                        "strategy": strategy,
-                        "cells": [None if c is None else round(c, 2) for c in cells],
-                    }
-                )
+            if any(c["value"] is not None for c in cells):
+                rows.append({"strategy": strategy, "cells": cells})
+        for index in range(len(STRATEGY_CYCLES) * 2):
+            _mark_best([row["cells"][index] for row in rows], "lower")
         out.append({"architecture": entry.architecture, "rows": rows})
     return out
 
 
-def range_rows(table: list[ArchitectureRuns]) -> list[dict]:
+def range_rows(table: list[ArchitectureFigures]) -> list[dict]:
     rows = []
     for entry in table:
-        run = entry.own("range")
-        results = (run.results or {}) if run else {}
         battery = entry.architecture.battery
         rows.append(
             {
                 "architecture": entry.architecture,
                 "capacity_kwh": battery.capacity_kwh if battery else None,
-                "udds": _number((results.get("udds") or {}).get("range_mi")),
-                "hwfet": _number((results.get("hwfet") or {}).get("range_mi")),
-                "combined": _number(results.get("range_combined_mi")),
-                "adjusted": _number(results.get("range_adjusted_mi")),
+                "udds": entry.figure("udds", "range_mi").cell(),
+                "hwfet": entry.figure("hwfet", "range_mi").cell(),
+                "combined": entry.figure("range", "range_combined_mi").cell(),
+                "adjusted": entry.figure("range", "range_adjusted_mi").cell(),
             }
         )
     return rows
@@ -267,15 +216,17 @@ def run_chart(run: Run, part: str, chart_id: str = "chart-run") -> dict:
     }
 
 
-def trace_charts(table: list[ArchitectureRuns], cycle: str) -> list[dict]:
-    """Speed vs reference, front/rear axle torque and SoC on ``cycle``, fetched per run."""
+def trace_charts(table: list[ArchitectureFigures], cycle: str) -> list[dict]:
+    """Speed vs reference, front/rear axle torque and SoC on ``cycle``, fetched per run: the
+    run standing for the architecture's own figure (a stale one named so)."""
     speed, torque, soc = [], [], []
     reference_drawn = False
     for entry in table:
-        run = entry.any(cycle)
+        standing = entry.standing(cycle)
+        run = standing.run
         if run is None:
             continue
-        name = entry.architecture.name
+        name = entry.architecture.name + (" (stale run)" if standing.stale else "")
         url = series_url(run, cycle)
         mph = 1 / MPH_TO_MPS
         traces = [{"y": "speed_mps", "name": name, "scale": mph}]
@@ -329,8 +280,10 @@ def energy_chart(strategies: list[dict]) -> dict | None:
         for index, (cycle, regen) in enumerate(
             (c, r) for c in STRATEGY_CYCLES for r in (True, False)
         ):
-            x = [row["strategy"] for row in item["rows"] if row["cells"][index] is not None]
-            y = [row["cells"][index] for row in item["rows"] if row["cells"][index] is not None]
+            # only current figures are drawn
+            shown = [row for row in item["rows"] if row["cells"][index]["current"]]
+            x = [row["strategy"] for row in shown]
+            y = [round(row["cells"][index]["value"], 2) for row in shown]
             if x:
                 setting = "on" if regen else "off"
                 label = f"{item['architecture'].name}, {cycle.upper()}, regen {setting}"
@@ -363,15 +316,15 @@ OTHER_LOSS_TERMS = (
 )
 
 
-def loss_breakdown(table: list[ArchitectureRuns], cycle: str, regen: bool) -> dict:
+def loss_breakdown(table: list[ArchitectureFigures], cycle: str, regen: bool) -> dict:
     """Where each strategy's energy goes on ``cycle``: the loss terms of every architecture and
     strategy that has a run reporting them (a stacked bar chart), and beside them each unit's
     idle time, the unit switches and the penalised cost."""
     columns = []  # (architecture, strategy, results)
     for entry in table:
         for strategy in TABLE_STRATEGIES:
-            run = entry.strategy_run(cycle, strategy, regen)
-            results = (run.results or {}) if run else {}
+            standing = entry.standing(cycle, strategy, regen, key=ENERGY_KEY)
+            results = (standing.run.results or {}) if standing.current else {}
             if isinstance(results.get("loss_breakdown"), dict):
                 columns.append((entry.architecture, strategy, results))
     setting = "on" if regen else "off"
@@ -566,9 +519,10 @@ def pedal_charts(vehicles: list[tuple[Architecture, Vehicle]]) -> list[dict]:
     ]
 
 
-def comparison(architectures: list[Architecture], cycle: str = "udds") -> dict:
-    """Everything the comparison page shows, for 2-5 architectures."""
-    table = runs_by_architecture(architectures)
+def comparison(architectures: list[Architecture], cycle: str = "udds", baseline: int = 0) -> dict:
+    """Everything the comparison page shows, for 2-5 architectures; deltas are against the
+    ``baseline``-th architecture."""
+    table = figures_of(architectures)
     strategies = strategy_table(table)
     vehicles = [(arch, _vehicle(arch)) for arch in architectures]
     charts = trace_charts(table, cycle)
@@ -584,7 +538,8 @@ def comparison(architectures: list[Architecture], cycle: str = "udds") -> dict:
     return {
         "architectures": architectures,
         "spec_rows": spec_rows(architectures),
-        "figure_rows": figure_rows(table),
+        "figure_rows": figure_rows(table, baseline),
+        "baseline": architectures[baseline] if 0 <= baseline < len(architectures) else None,
         "strategy_table": strategies,
         "strategy_columns": [
             f"{cycle.upper()} regen {'on' if regen else 'off'}"

@@ -22,7 +22,7 @@ TRUE = ("true", "1", "yes")
 FALSE = ("false", "0", "no")
 
 
-def _boolean(value: str) -> bool:
+def parse_boolean(value: str) -> bool:
     if value.lower() in TRUE:
         return True
     if value.lower() in FALSE:
@@ -48,7 +48,7 @@ def _uuid(value: str) -> uuid.UUID:
         raise ValueError("must be a UUID") from None
 
 
-PARSERS: dict[type, Callable[[str], Any]] = {str: str, int: _integer, bool: _boolean}
+PARSERS: dict[type, Callable[[str], Any]] = {str: str, int: _integer, bool: parse_boolean}
 SCHEMA_TYPES = {str: "string", int: "integer", bool: "boolean", uuid.UUID: "string"}
 PARSERS[uuid.UUID] = _uuid
 

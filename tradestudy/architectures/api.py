@@ -7,6 +7,7 @@ import copy
 
 from django.db import transaction
 from drf_spectacular.utils import (
+    OpenApiParameter,
     OpenApiResponse,
     extend_schema,
     extend_schema_field,
@@ -16,7 +17,7 @@ from rest_framework.decorators import action
 from rest_framework.exceptions import ValidationError
 from rest_framework.response import Response
 
-from evstudy.api.filters import Filter
+from evstudy.api.filters import Filter, parse_boolean
 from evstudy.api.serializers import (
     ScopedModelSerializer,
     asked_project,
@@ -26,8 +27,10 @@ from evstudy.api.serializers import (
 from evstudy.uploads import api_text
 from simcore.errors import SimcoreInputError, SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
+from simcore.split import STRATEGIES
 from tradestudy.api.common import PROJECT_PARAMETER, SPEC_DOCUMENT, api_path, spec_error_body
 from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.figures import figures_for
 from tradestudy.models import (
     Architecture,
 )
@@ -68,20 +71,85 @@ class ArchitectureSerializer(ScopedModelSerializer):
             "properties": {
                 "self": {"type": "string"},
                 "spec": {"type": "string"},
+                "figures": {"type": "string"},
                 "derived_from": {"type": "string"},
             },
-            "required": ["self", "spec"],
+            "required": ["self", "spec", "figures"],
         }
     )
     def get_links(self, obj) -> dict:
         links = {
             "self": api_path("architecture-detail", obj.pk),
             "spec": api_path("architecture-spec", obj.pk),
+            "figures": api_path("architecture-figures", obj.pk),
         }
         if obj.derived_from_id:
             # a calibrated version: the architecture it was fitted from
             links["derived_from"] = api_path("architecture-detail", obj.derived_from_id)
         return links
+
+
+class FigureRunSerializer(serializers.Serializer):
+    id = serializers.UUIDField()
+    url = serializers.CharField()
+    test = serializers.CharField()
+    strategy = serializers.CharField(help_text="blank: the spec's own")
+    regen = serializers.BooleanField(allow_null=True, help_text="null: the spec's own")
+    finished_at = serializers.DateTimeField()
+
+
+class FigureSerializer(serializers.Serializer):
+    test = serializers.CharField(help_text="the test the figure belongs to")
+    key = serializers.CharField(help_text="the result key, e.g. ivm60_s")
+    label = serializers.CharField()
+    unit = serializers.CharField()
+    decimals = serializers.IntegerField()
+    better = serializers.CharField(help_text="lower, higher or blank")
+    headline = serializers.BooleanField()
+    value = serializers.FloatField(allow_null=True, help_text="null: never run")
+    text = serializers.CharField(help_text="the value with its decimals and unit")
+    current = serializers.BooleanField(
+        help_text="true: from a run of the architecture's current spec and simcore"
+    )
+    stale_reasons = serializers.ListField(
+        child=serializers.CharField(), help_text="why the run no longer stands (empty: current)"
+    )
+    run = FigureRunSerializer(allow_null=True)
+
+
+class FiguresSerializer(serializers.Serializer):
+    architecture = serializers.IntegerField()
+    strategy = serializers.CharField(help_text="the strategy the figures are for")
+    regen = serializers.BooleanField()
+    figures = FigureSerializer(many=True)
+
+
+def figure_data(item) -> dict:
+    """A figure of tradestudy.figures as the API gives it."""
+    run = item.standing.run if item.value is not None else None
+    return {
+        "test": item.test,
+        "key": item.figure.key,
+        "label": item.figure.label,
+        "unit": item.figure.unit,
+        "decimals": item.figure.decimals,
+        "better": item.figure.better,
+        "headline": item.figure.headline,
+        "value": item.value,
+        "text": item.text,
+        "current": item.current,
+        "stale_reasons": list(item.standing.stale_reasons) if run is not None else [],
+        "run": None
+        if run is None
+        else {
+            "id": run.pk,
+            "url": api_path("run-detail", run.pk),
+            "test": run.test,
+            "strategy": run.strategy,
+            "regen": run.regen,
+            "finished_at": run.finished_at,
+        },
+    }
 
 
 class FastsimImportSerializer(serializers.Serializer):
@@ -190,6 +258,42 @@ class ArchitectureViewSet(
             headers={"Location": location},
         )
 
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "strategy", str, description="a strategy code; default: the spec's own"
+            ),
+            OpenApiParameter("regen", bool, description="default: the spec's own"),
+            OpenApiParameter("headline", bool, description="only the headline figures"),
+        ],
+        responses={200: FiguresSerializer},
+    )
+    @action(detail=True, methods=["get"])
+    def figures(self, request, pk=None):
+        """The architecture's own figures: for every figure of every shipped test, the value
+        from the newest succeeded run of its current spec (never a sweep point), with its unit
+        and run; a figure of an older spec only when no current one exists, with
+        ``current: false`` and the reasons."""
+        architecture = self.get_object()
+        strategy = request.query_params.get("strategy") or None
+        if strategy is not None:
+            strategy = strategy.upper()
+            if strategy not in STRATEGIES:
+                known = ", ".join(STRATEGIES.names())
+                raise ValidationError({"strategy": [f"unknown strategy {strategy!r} ({known})"]})
+        regen = _boolean(request.query_params, "regen")
+        headline = bool(_boolean(request.query_params, "headline"))
+        entry = figures_for(architecture)
+        items = entry.figures(strategy, regen, headline=headline)
+        return Response(
+            {
+                "architecture": architecture.pk,
+                "strategy": strategy or entry.strategy,
+                "regen": entry.regen if regen is None else regen,
+                "figures": [figure_data(item) for item in items],
+            }
+        )
+
     @extend_schema(methods=["GET"], responses={200: OpenApiResponse(SPEC_DOCUMENT, "the document")})
     @extend_schema(
         methods=["PUT"], request={"application/json": SPEC_DOCUMENT}, responses={200: SPEC_DOCUMENT}
@@ -201,6 +305,16 @@ class ArchitectureViewSet(
         if request.method == "PUT":
             architecture = self._from_document(request.data, architecture=architecture)
         return Response(architecture.to_spec())
+
+
+def _boolean(params, name: str) -> bool | None:
+    text = params.get(name)
+    if not text:
+        return None
+    try:
+        return parse_boolean(text)
+    except ValueError as exc:
+        raise ValidationError({name: [f"{exc} (got {text!r})"]}) from None
 
 
 ROUTES = [

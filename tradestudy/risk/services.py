@@ -9,13 +9,13 @@ from django.db import transaction
 
 from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
-from tradestudy.choices import CriterionKind, RunStatus
+from tradestudy.choices import CriterionKind
+from tradestudy.figures import figures_of
 from tradestudy.models import (
     Architecture,
     RiskCase,
     RiskMatrix,
     RiskRating,
-    Run,
     TradeOffCriterion,
     TradeOffMatrix,
     TradeOffScore,
@@ -130,22 +130,16 @@ class TradeOffSummary:
     missing: list[tuple[TradeOffCriterion, Architecture]]
 
 
-def latest_result(architecture: Architecture, test: str, metric: str) -> float | None:
-    """The metric from the newest succeeded run of ``test`` with the spec's own settings."""
-    runs = Run.objects.filter(
-        architecture=architecture, test=test, status=RunStatus.SUCCEEDED, strategy="", regen=None
-    ).order_by("-finished_at", "-created_at")
-    for run in runs:
-        value = (run.results or {}).get(metric)
-        if isinstance(value, (int, float)):
-            return float(value)
-    return None
-
-
 def trade_off_raw_scores(matrix: TradeOffMatrix) -> dict[str, dict[Architecture, float | None]]:
     """Each criterion's raw figure per architecture: the team's score, the total RPN of the
-    linked risk matrix, or the simulated metric of the newest run."""
-    architectures = list(matrix.architectures.order_by("name"))
+    linked risk matrix, or the architecture's own current figure (tradestudy.figures; a stale
+    or missing figure leaves the score missing)."""
+    architectures = list(
+        matrix.architectures.select_related(
+            "body", "battery", "front_drive_unit", "rear_drive_unit"
+        ).order_by("name")
+    )
+    figures = {entry.architecture.pk: entry for entry in figures_of(architectures)}
     criteria = list(matrix.criteria.all())
     stored = {
         (s.criterion_id, s.architecture_id): s.value
@@ -160,7 +154,8 @@ def trade_off_raw_scores(matrix: TradeOffMatrix) -> dict[str, dict[Architecture,
             if value is None and c.kind == CriterionKind.RISK:
                 value = rpn_totals.get(arch)
             if value is None and c.kind == CriterionKind.SIMULATED and c.test:
-                value = latest_result(arch, c.test, c.metric)
+                own = figures[arch.pk].figure(c.test, c.metric)
+                value = own.value if own.current else None
             row[arch] = value
         raw[c.name] = row
     return raw

@@ -14,6 +14,7 @@ import simcore
 from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
 from tradestudy.choices import RunStatus
+from tradestudy.figures import ArchitectureFigures, figures_for
 from tradestudy.jobs import transport
 from tradestudy.jobs.claims import FINISHED
 from tradestudy.jobs.runs import execute_run, queue_run, run_finished
@@ -139,31 +140,19 @@ def study_combinations(study: Study) -> list[tuple[Architecture, str, str, bool 
     ]
 
 
-def current_run(
-    architecture: Architecture, test: str, strategy: str, regen: bool | None
-) -> Run | None:
-    """A succeeded run of exactly this spec and simcore version, if there is one."""
-    spec = architecture.to_spec()
-    version = simcore.__version__
-    runs = Run.objects.filter(
-        architecture=architecture,
-        test=test,
-        strategy=strategy,
-        regen=regen,
-        status=RunStatus.SUCCEEDED,
-        simcore_version=version,
-    ).order_by("-finished_at")
-    return next((run for run in runs if run.spec == spec), None)
-
-
 def run_study_inline(study: Study, *, force: bool = False) -> tuple[int, int, int]:
     """Run every combination of a study in this process; return (ran, failed, reused).
 
-    Without ``force`` a combination that already has a current succeeded run is not re-run.
+    Without ``force`` a combination whose figure already stands on a current run (the rule
+    of tradestudy.figures) is not re-run.
     """
     ran = failed = reused = 0
+    figures: dict[int, ArchitectureFigures] = {}
     for architecture, test, strategy, regen in study_combinations(study):
-        if not force and current_run(architecture, test, strategy, regen) is not None:
+        if architecture.pk not in figures:
+            figures[architecture.pk] = figures_for(architecture)
+        standing = figures[architecture.pk].standing(test, strategy or None, regen)
+        if not force and standing.current:
             reused += 1
             continue
         run = execute_run(queue_run(architecture, test, strategy, regen, study=study).id)

@@ -6,6 +6,7 @@ from datetime import timedelta
 import pytest
 from django.utils import timezone
 
+import simcore
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import (
     RiskCase,
@@ -41,6 +42,7 @@ def succeeded_run(architecture, test, results):
         status="succeeded",
         results=results,
         spec=architecture.to_spec(),
+        simcore_version=simcore.__version__,
         finished_at=timezone.now() + timedelta(seconds=next(_seconds)),
     )
 
