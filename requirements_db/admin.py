@@ -126,12 +126,13 @@ class VerificationAdmin(admin.ModelAdmin):
     list_display = (
         "test_case",
         "source",
+        "architecture",
         "measured_value",
         "criterion_text",
         "verdict",
         "judged_at",
     )
-    list_filter = ("verdict",)
+    list_filter = ("verdict", "architecture")
     search_fields = ("test_case__identifier",)
     readonly_fields = [f.name for f in Verification._meta.fields] + ["stale_reasons"]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from django import forms
+from django.utils import timezone
 
 from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
@@ -16,8 +17,9 @@ from requirements_db.choices import (
     VModelLevel,
 )
 from requirements_db.models import TestCase
+from requirements_db.verification import measured_value
 from tradestudy.choices import RunStatus
-from tradestudy.models import Run
+from tradestudy.models import Architecture, Run
 
 
 def _blank(choices) -> list[tuple[str, str]]:
@@ -41,35 +43,77 @@ class RequirementFilterForm(forms.Form):
         self.fields["project"].queryset = access.projects_for(user).order_by("name")
 
 
-def runs_for(test_case, limit: int = 50):
+def runs_for(test_case, limit: int = 50, *, include_sweep_points: bool = False):
     """Succeeded runs that can verify ``test_case``: of its project, of its test or an
-    all/range run holding it."""
+    all/range run holding it, newest first; a sweep's points only with
+    ``include_sweep_points``."""
     runs = Run.objects.filter(
         status=RunStatus.SUCCEEDED, architecture__project_id=access.project_id_of(test_case)
     ).select_related("architecture")
+    if not include_sweep_points:
+        runs = runs.filter(sweep__isnull=True)
     if test_case.test:
         tests = {test_case.test, "all"}
         if test_case.test in ("udds", "hwfet"):
             tests.add("range")
         runs = runs.filter(test__in=tests)
-    return runs.defer("spec", "results").order_by("-finished_at")[:limit]
+    return runs.defer("spec").order_by("-finished_at")[:limit]
+
+
+REGEN_LABELS = {True: "regen on", False: "regen off", None: "spec regen"}
+
+
+def run_label(run: Run, test_case: TestCase) -> str:
+    """A run as the attach form lists it: architecture, test, strategy, regen, the figure the
+    test case judges with its unit, the date, and for a sweep point its index."""
+    value = measured_value(test_case, run.results or {})
+    figure = (
+        f"{test_case.metric} {value:.4g} {test_case.unit}".rstrip()
+        if value is not None
+        else f"no {test_case.metric}"
+    )
+    finished = f"{timezone.localtime(run.finished_at):%Y-%m-%d %H:%M}" if run.finished_at else "-"
+    parts = [
+        run.architecture.name,
+        run.test_label,
+        run.strategy or "spec strategy",
+        REGEN_LABELS[run.regen],
+        figure,
+        finished,
+    ]
+    if run.sweep_id:
+        parts.append(f"sweep point {run.point_index}")
+    return " / ".join(parts)
 
 
 class AttachRunForm(forms.Form):
+    """A run of the test case's project judged on its criterion. ``include_sweep_points``
+    (from the bound data when bound) lists a sweep's points too; the page asks for it with
+    ``?sweep_points=1``."""
+
     run = forms.ModelChoiceField(queryset=Run.objects.none(), label="Run")
+    include_sweep_points = forms.BooleanField(required=False, widget=forms.HiddenInput)
     note = forms.CharField(required=False, max_length=500)
 
-    def __init__(self, test_case, *args, **kwargs):
+    def __init__(self, test_case, *args, include_sweep_points: bool = False, **kwargs):
+        kwargs.setdefault("prefix", f"case-{test_case.pk}")
         super().__init__(*args, **kwargs)
         self.test_case = test_case
-        self.fields["run"].queryset = Run.objects.filter(
-            pk__in=[r.pk for r in runs_for(test_case)]
-        ).select_related("architecture")
-        self.fields["run"].label_from_instance = lambda run: (
-            f"{run.architecture.name} / {run.test} / {run.strategy or 'spec strategy'} / "
-            f"{run.finished_at:%Y-%m-%d %H:%M}"
+        if self.is_bound:
+            raw = self.data.get(self.add_prefix("include_sweep_points"), "")
+            include_sweep_points = raw.lower() in ("true", "on", "1")
+        self.include_sweep_points = include_sweep_points
+        self.fields["include_sweep_points"].initial = include_sweep_points
+        shown = runs_for(test_case, include_sweep_points=include_sweep_points)
+        self.fields["run"].queryset = (
+            Run.objects.filter(pk__in=[r.pk for r in shown])
+            .select_related("architecture")
+            .defer("spec")
+            .order_by("-finished_at")
         )
-        self.prefix = f"case-{test_case.pk}"
+        self.fields["run"].label_from_instance = lambda run: run_label(run, test_case)
+        judged = test_case.metric or "figure"
+        self.fields["run"].help_text = f"architecture / test / strategy / regen / {judged} / date"
 
 
 class RequirementImportForm(ProjectChoiceMixin, forms.Form):
@@ -117,3 +161,23 @@ class AttachValidationForm(forms.Form):
             f"{case.identifier}: {case.criterion_text}"
         )
         self.fields["test_case"].help_text = "test cases judging a validation figure"
+
+
+class DesignOfRecordForm(forms.Form):
+    """An owner's choice of the project's design of record, among its architectures."""
+
+    design_of_record = forms.ModelChoiceField(
+        queryset=None,
+        required=False,
+        empty_label="none (the newest evidence of any architecture)",
+        label="Design of record",
+    )
+
+    def __init__(self, project, *args, **kwargs):
+        kwargs.setdefault("prefix", f"project-{project.pk}")
+        kwargs.setdefault("initial", {"design_of_record": project.design_of_record_id})
+        super().__init__(*args, **kwargs)
+        self.project = project
+        self.fields["design_of_record"].queryset = Architecture.objects.filter(
+            project=project
+        ).order_by("name")

@@ -8,16 +8,27 @@ test case with its leg, the requirements it verifies, its signals, procedure and
 Importing applies that dict with requirements_db.requirement_sets.apply_requirement_set: keyed by
 identifier, all or nothing, an error naming the CSV line or the ReqIF element at fault.
 
-CSV: one file, one row per item, its kind in the ``type`` column (``requirement``,
-``test_leg``, ``test_case``); lists (``requirements``, ``required_signals``) are joined with
-``;``; an empty cell is an empty value (no threshold, no parent).
+The export also carries the set's evidence (``evidence``): each piece with its test case, the
+architecture it was judged on (empty for a scenario verdict or a test log of no architecture),
+its source, criterion, measured value, verdict and time. Evidence is a record of what was
+judged: importing reads it and leaves it out (a verdict is only ever computed in the app, from a
+run, a test log, a validation or a scenario), and a file without evidence, or whose evidence has
+no architecture column or attribute, imports the same.
 
-ReqIF 1.2 (written and read with the ``reqif`` package): three SPEC-OBJECT-TYPEs (Requirement,
-Test leg, Test case) whose attributes are strings named after the fields (ReqIF.ForeignID for
-the identifier, ReqIF.Name for the title, ReqIF.Text for the text or description, and
-``evstudy.<field>`` for the rest); a SPECIFICATION "Requirements" whose hierarchy is the
-parent tree; a SPECIFICATION "Test plan" with each leg and its test cases below it; and a
-SPEC-RELATION "Verifies" from each test case to each requirement it verifies.
+CSV: one file, one row per item, its kind in the ``type`` column (``requirement``,
+``test_leg``, ``test_case``, ``evidence``; an evidence row's ``identifier`` is its id in the
+exporting database, its architecture in the ``architecture`` column); lists
+(``requirements``, ``required_signals``) are joined with ``;``; an empty cell is an empty value
+(no threshold, no parent).
+
+ReqIF 1.2 (written and read with the ``reqif`` package): four SPEC-OBJECT-TYPEs (Requirement,
+Test leg, Test case, Evidence) whose attributes are strings named after the fields
+(ReqIF.ForeignID for the identifier, ReqIF.Name for the title, ReqIF.Text for the text or
+description, and ``evstudy.<field>`` for the rest); a SPECIFICATION "Requirements" whose
+hierarchy is the parent tree; a SPECIFICATION "Test plan" with each leg and its test cases below
+it; and a SPEC-RELATION "Verifies" from each test case to each requirement it verifies. An
+Evidence object names its test case and its architecture in the ``evstudy.test_case`` and
+``evstudy.architecture`` attributes; it is in no hierarchy.
 """
 
 from __future__ import annotations
@@ -50,7 +61,7 @@ from reqif.parser import ReqIFParser
 from reqif.reqif_bundle import ReqIFBundle
 from reqif.unparser import ReqIFUnparser
 
-from requirements_db.models import Requirement, TestCase, TestLeg
+from requirements_db.models import Requirement, TestCase, TestLeg, Verification
 from requirements_db.requirement_sets import (
     REQUIREMENT_FIELDS,
     TEST_CASE_FIELDS,
@@ -61,8 +72,29 @@ from requirements_db.requirement_sets import (
 
 FORMATS = ("csv", "reqif")
 LIST_FIELDS = ("requirements", "required_signals")
-NUMBER_FIELDS = {"threshold": float, "order": int}
-KIND_OF_TYPE = {"requirement": "requirements", "test_leg": "test_legs", "test_case": "test_cases"}
+NUMBER_FIELDS = {"threshold": float, "order": int, "measured_value": float}
+# numbers an empty cell leaves unset (an empty order is 0)
+OPTIONAL_NUMBERS = ("threshold", "measured_value")
+KIND_OF_TYPE = {
+    "requirement": "requirements",
+    "test_leg": "test_legs",
+    "test_case": "test_cases",
+    "evidence": "evidence",
+}
+# what an evidence item holds besides its identifier
+EVIDENCE_FIELDS = (
+    "test_case",
+    "architecture",
+    "source",
+    "scenario",
+    "metric",
+    "comparator",
+    "threshold",
+    "unit",
+    "measured_value",
+    "verdict",
+    "judged_at",
+)
 
 
 class InterchangeError(RequirementSetError):
@@ -103,7 +135,40 @@ def export_set(project: Any = None) -> dict[str, list[dict[str, Any]]]:
         item.update({name: getattr(case, name) for name in TEST_CASE_FIELDS})
         item["required_signals"] = list(item["required_signals"] or [])
         cases.append(item)
-    return {"requirements": requirements, "test_legs": legs, "test_cases": cases}
+    return {
+        "requirements": requirements,
+        "test_legs": legs,
+        "test_cases": cases,
+        "evidence": export_evidence(project),
+    }
+
+
+def export_evidence(project: Any = None) -> list[dict[str, Any]]:
+    """Every piece of evidence (of ``project``, an id, when given), by test case and then
+    oldest first, each naming the architecture it was judged on ("" for none)."""
+    rows = Verification.objects.select_related("test_case", "architecture")
+    if project is not None:
+        rows = rows.filter(**{Verification.project_path: project})
+    evidence = []
+    for verification in rows.order_by("test_case__identifier", "judged_at", "id"):
+        architecture = verification.architecture
+        evidence.append(
+            {
+                "identifier": str(verification.pk),
+                "test_case": verification.test_case.identifier,
+                "architecture": architecture.name if architecture is not None else "",
+                "source": verification.source,
+                "scenario": verification.scenario,
+                "metric": verification.metric,
+                "comparator": verification.comparator,
+                "threshold": verification.threshold,
+                "unit": verification.unit,
+                "measured_value": verification.measured_value,
+                "verdict": verification.verdict,
+                "judged_at": verification.judged_at.astimezone(dt.UTC).isoformat(),
+            }
+        )
+    return evidence
 
 
 @transaction.atomic
@@ -111,7 +176,7 @@ def import_set(
     data: dict, *, where: Any = None, user: Any = None, actor: str = "", project: Any = None
 ) -> dict:
     """Apply an interchange requirement set (all or nothing) to ``project``; the change
-    counts."""
+    counts. Its evidence is not applied (see the module's docstring)."""
     return apply_requirement_set(
         data, actor=actor or "import", user=user, where=where, project=project
     )
@@ -145,11 +210,18 @@ CSV_COLUMNS = (
     "comparator",
     "threshold",
     "unit",
+    "test_case",
+    "architecture",
+    "source",
+    "measured_value",
+    "verdict",
+    "judged_at",
 )
 _CSV_FIELDS = {
     "requirement": ("identifier", "parent", *REQUIREMENT_FIELDS),
     "test_leg": ("identifier", *TEST_LEG_FIELDS),
     "test_case": ("identifier", "leg", "requirements", *TEST_CASE_FIELDS),
+    "evidence": ("identifier", *EVIDENCE_FIELDS),
 }
 
 
@@ -187,7 +259,7 @@ def _value(name: str, cell: str, where: str) -> Any:
         return [part.strip() for part in cell.split(";") if part.strip()]
     if name in NUMBER_FIELDS:
         if cell.strip() == "":
-            return None if name == "threshold" else 0
+            return None if name in OPTIONAL_NUMBERS else 0
         try:
             number = NUMBER_FIELDS[name](cell)
         except ValueError:
@@ -258,18 +330,25 @@ OBJECT_TYPES = {
     "requirements": ("evstudy-type-requirement", "Requirement"),
     "test_legs": ("evstudy-type-test-leg", "Test leg"),
     "test_cases": ("evstudy-type-test-case", "Test case"),
+    "evidence": ("evstudy-type-evidence", "Evidence"),
 }
 RELATION_TYPE = "evstudy-type-verifies"
 SPECIFICATION_TYPE = "evstudy-type-specification"
 SPECIFICATIONS = {"requirements": "evstudy-requirements", "test_plan": "evstudy-test-plan"}
 # field -> the attribute's LONG-NAME (the standard ReqIF names where one fits)
 STANDARD_NAMES = {"identifier": "ReqIF.ForeignID", "title": "ReqIF.Name", "name": "ReqIF.Name"}
-TEXT_FIELD = {"requirements": "text", "test_legs": "description", "test_cases": "description"}
+TEXT_FIELD = {
+    "requirements": "text",
+    "test_legs": "description",
+    "test_cases": "description",
+    "evidence": None,
+}
 # what each object type carries as attributes (the hierarchy and the relations carry the rest)
 REQIF_FIELDS = {
     "requirements": ("identifier", *REQUIREMENT_FIELDS),
     "test_legs": ("identifier", *TEST_LEG_FIELDS),
     "test_cases": ("identifier", *TEST_CASE_FIELDS),
+    "evidence": ("identifier", *EVIDENCE_FIELDS),
 }
 MAX_STRING = 1_000_000
 

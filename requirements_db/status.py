@@ -1,12 +1,20 @@
-"""Whether evidence is current, and a requirement's status.
+"""Whether evidence is current, and a requirement's status for one architecture.
 
 Evidence goes stale when, after it was judged, the architecture's spec no longer equals the spec
 the run (or validation) simulated, simcore's version differs from the run's (or from the one that
 ran the scenario or the validation), the scenario file's SHA-256 differs, or the test case or one
-of its requirements changed (their change history says so). A requirement's status rolls up from
-the newest evidence of each of its test cases (and of its child requirements): failed if any
-current evidence failed, stale if any is stale, verified if every test case has passing current
-evidence, else not verified.
+of its requirements changed (their change history says so).
+
+A status is computed for one architecture: a test case's evidence is its newest evidence that
+names that architecture or names none (a scenario verdict, a test log of no architecture: these
+count for every architecture), so another architecture's evidence never replaces it. Asked for
+no architecture (``architecture=None``), the newest evidence of any architecture counts. The
+pages and the API ask for each project's design of record (``design_of_record_statuses``), and
+for no architecture when a project has none.
+
+A requirement's status rolls up from that evidence of each of its test cases (and from its child
+requirements): failed if any current evidence failed, stale if any is stale, verified if every
+test case has passing current evidence, else not verified.
 """
 
 from __future__ import annotations
@@ -16,9 +24,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from django.contrib.contenttypes.models import ContentType
-from django.db.models import Max, OuterRef, Subquery
+from django.db.models import Max, Model, OuterRef, Q, QuerySet, Subquery
 
 import simcore
+from evstudy.projects.models import Project
 from requirements_db.choices import (
     Verdict,
     VerificationStatus,
@@ -30,6 +39,7 @@ from requirements_db.models import (
     Verification,
 )
 from requirements_db.scenarios import ScenarioNotFoundError, scenario_path, sha256_of
+from tradestudy.figures import staleness as staleness_of_job
 
 
 def _changed_after(instances: Iterable[Any], moment: Any) -> list[Any]:
@@ -109,27 +119,13 @@ def staleness(verification: Verification, index: EvidenceIndex | None = None) ->
 
     index = index or _DirectLookups()
     reasons = []
-    run = verification.run
-    if run is not None:
-        if index.spec_of(run.architecture) != run.spec:
-            reasons.append(f"architecture {run.architecture.name!r} changed after the run")
-        if run.simcore_version != simcore.__version__:
-            reasons.append(
-                f"simcore changed after the run ({run.simcore_version or 'unknown'} -> "
-                f"{simcore.__version__})"
-            )
-    validation = verification.validation
-    if validation is not None:
-        # like a run: the validation simulated the spec frozen when it was queued
-        if index.spec_of(validation.architecture) != validation.spec:
-            reasons.append(
-                f"architecture {validation.architecture.name!r} changed after the validation"
-            )
-        if validation.simcore_version != simcore.__version__:
-            reasons.append(
-                f"simcore changed after the validation ({validation.simcore_version or 'unknown'}"
-                f" -> {simcore.__version__})"
-            )
+    # a run or a validation simulated the spec frozen when it was queued: the rule of
+    # tradestudy.figures decides whether it still describes its architecture
+    for what, job in (("run", verification.run), ("validation", verification.validation)):
+        if job is not None:
+            subject = f"architecture {job.architecture.name!r}"
+            current = index.spec_of(job.architecture)
+            reasons.extend(staleness_of_job(job.spec, job.simcore_version, current, what, subject))
     if verification.scenario:
         now = index.scenario_sha256(verification.scenario)
         if now is None:
@@ -187,10 +183,22 @@ def roll_up(statuses: Iterable[str]) -> str:
     return VerificationStatus.VERIFIED
 
 
-def case_evidence(test_case: TestCase) -> CaseEvidence:
+# An architecture, or its id; None: no architecture chosen (evidence of any architecture).
+ArchitectureRef = Model | int | None
+
+
+def evidence_for(verifications: QuerySet, architecture: ArchitectureRef) -> QuerySet:
+    """The evidence among ``verifications`` that counts for ``architecture``: the evidence
+    naming it and the evidence naming none; all of it when ``architecture`` is None."""
+    if architecture is None:
+        return verifications
+    return verifications.filter(Q(architecture=architecture) | Q(architecture__isnull=True))
+
+
+def _newest_evidence(test_case: TestCase, verifications: QuerySet) -> CaseEvidence:
     newest = (
-        test_case.verifications.select_related(
-            "run__architecture", "test_log", "validation__architecture"
+        verifications.select_related(
+            "architecture", "run__architecture", "test_log", "validation__architecture"
         )
         .order_by("-judged_at", "-id")
         .first()
@@ -198,14 +206,32 @@ def case_evidence(test_case: TestCase) -> CaseEvidence:
     return CaseEvidence(test_case, newest, staleness(newest) if newest else [])
 
 
+def case_evidence(test_case: TestCase, architecture: ArchitectureRef = None) -> CaseEvidence:
+    """The test case's newest evidence for ``architecture`` (see the module's docstring) and
+    whether it is current."""
+    return _newest_evidence(test_case, evidence_for(test_case.verifications.all(), architecture))
+
+
+def shared_case_evidence(test_case: TestCase) -> CaseEvidence:
+    """The test case's newest evidence that names no architecture (a scenario verdict, a test
+    log of no architecture), which counts for every architecture."""
+    return _newest_evidence(test_case, test_case.verifications.filter(architecture__isnull=True))
+
+
 def requirement_status(
-    requirement: Requirement, _seen: frozenset = frozenset()
+    requirement: Requirement,
+    *,
+    architecture: ArchitectureRef = None,
+    _seen: frozenset = frozenset(),
 ) -> RequirementStatus:
-    """The requirement's status from its test cases' newest evidence and its children's."""
+    """The requirement's status for ``architecture`` from its test cases' newest evidence for
+    it and its children's."""
     seen = _seen | {requirement.pk}
-    cases = [case_evidence(tc) for tc in requirement.test_cases.order_by("identifier")]
+    cases = [
+        case_evidence(tc, architecture) for tc in requirement.test_cases.order_by("identifier")
+    ]
     children = [
-        requirement_status(child, seen)
+        requirement_status(child, architecture=architecture, _seen=seen)
         for child in requirement.children.order_by("identifier")
         if child.pk not in seen
     ]
@@ -213,17 +239,22 @@ def requirement_status(
     return RequirementStatus(requirement, status, cases, children)
 
 
-def status_counts(requirements: Iterable[Requirement] | None = None) -> dict[str, int]:
-    """How many requirements are in each status (every status listed, zeros included)."""
+def status_counts(
+    requirements: Iterable[Requirement] | None = None, *, architecture: ArchitectureRef = None
+) -> dict[str, int]:
+    """How many requirements are in each status for ``architecture`` (every status listed,
+    zeros included)."""
     counts = {status: 0 for status in VerificationStatus.values}
     for requirement in requirements if requirements is not None else Requirement.objects.all():
-        counts[requirement_status(requirement).status] += 1
+        counts[requirement_status(requirement, architecture=architecture).status] += 1
     return counts
 
 
-def all_requirement_statuses(requirements: Any = None) -> dict[int, RequirementStatus]:
-    """requirement_status of every requirement (of ``requirements``, a queryset, when given:
-    one project's), computed together in a fixed number of queries.
+def all_requirement_statuses(
+    requirements: Any = None, architecture: ArchitectureRef = None
+) -> dict[int, RequirementStatus]:
+    """requirement_status for ``architecture`` of every requirement (of ``requirements``, a
+    queryset, when given: one project's), computed together in a fixed number of queries.
 
     The same rule as requirement_status (the tests hold the two equal); the dashboard and the
     traceability matrix use this so that their cost does not grow with one query per row.
@@ -235,13 +266,16 @@ def all_requirement_statuses(requirements: Any = None) -> dict[int, RequirementS
     else:
         case_rows = case_rows.filter(requirements__in=requirements).distinct()
     requirements = {r.pk: r for r in requirements.order_by("identifier")}
-    newest = Verification.objects.filter(test_case=OuterRef("pk")).order_by("-judged_at", "-id")
+    newest = evidence_for(
+        Verification.objects.filter(test_case=OuterRef("pk")), architecture
+    ).order_by("-judged_at", "-id")
     cases = list(
         case_rows.order_by("identifier")
         .annotate(newest_id=Subquery(newest.values("id")[:1]))
         .prefetch_related("requirements")
     )
     verifications = Verification.objects.select_related(
+        "architecture",
         "run__architecture__body",
         "run__architecture__battery",
         "run__architecture__front_drive_unit",
@@ -282,4 +316,21 @@ def all_requirement_statuses(requirements: Any = None) -> dict[int, RequirementS
 
     for requirement in requirements.values():
         statuses[requirement.pk] = resolve(requirement, frozenset())
+    return statuses
+
+
+def design_of_record_statuses(requirements: QuerySet) -> dict[int, RequirementStatus]:
+    """all_requirement_statuses of ``requirements``, each project's for its design of record
+    (for no architecture - evidence of any - where the project has none): what the dashboard,
+    the traceability matrix and the API show. One round of queries per project."""
+    statuses: dict[int, RequirementStatus] = {}
+    projects = Project.objects.filter(pk__in=requirements.values("project")).select_related(
+        "design_of_record"
+    )
+    for project in projects:
+        statuses.update(
+            all_requirement_statuses(
+                requirements.filter(project=project), architecture=project.design_of_record
+            )
+        )
     return statuses

@@ -4,7 +4,6 @@ verifies and attaches it to another, registered in tradestudy.validation.views.P
 
 from __future__ import annotations
 
-from django.contrib import messages
 from django.contrib.auth.decorators import login_required
 from django.core.exceptions import ValidationError
 from django.shortcuts import redirect
@@ -16,6 +15,7 @@ from evstudy.web.roles import may_edit
 from requirements_db.forms import AttachValidationForm
 from requirements_db.history import acting_as
 from requirements_db.verification import verify_with_validation
+from requirements_db.views import report_verdict
 from tradestudy.choices import RunStatus
 from tradestudy.pages import apply_errors
 from tradestudy.validation.views import validation_of, validation_page
@@ -60,10 +60,11 @@ def validation_attach(request, pk):
         except ValidationError as exc:
             apply_errors(form, exc, {"validation": "test_case"}, "test_case")
         else:
-            messages.success(
+            report_verdict(
                 request,
-                f"{test_case.identifier}: {verification.verdict} ({test_case.criterion_text}, "
-                f"measured {verification.measured_value:g})",
+                verification,
+                f"{test_case.identifier}: {verification.verdict} on {job.architecture.name} "
+                f"({test_case.criterion_text}, measured {verification.measured_value:g})",
             )
             return redirect("tradestudy:validation-detail", job.pk)
     return validation_page(request, job, status=400, state={"attach_form": form})

@@ -1,8 +1,9 @@
 """Verification: a test case's verdict from its measurable criterion, and the evidence
 (a Verification) that links it to a succeeded run, an uploaded test log, a run of the PSC logic
 scenario it names or a succeeded model validation (NCCP and r on a logged drive). The verdict is
-the criterion applied to the value measured, or the scenario's own pass/fail. Whether evidence is
-current, and a requirement's status, are :mod:`requirements_db.status`'s."""
+the criterion applied to the value measured, or the scenario's own pass/fail. Evidence names the
+architecture of its source (a scenario verdict names none). Whether evidence is current, and a
+requirement's status, are :mod:`requirements_db.status`'s."""
 
 from __future__ import annotations
 
@@ -26,9 +27,9 @@ from requirements_db.models import (
     Verification,
 )
 from requirements_db.scenarios import ScenarioNotFoundError, scenario_path
-from requirements_db.status import case_evidence
+from requirements_db.status import case_evidence, shared_case_evidence
 from simcore.reporting import json_safe
-from tradestudy.models import Run
+from tradestudy.figures import figures_for
 
 _COMPARE = {
     Comparator.LE: lambda value, threshold: value <= threshold,
@@ -181,6 +182,7 @@ def verify_with_scenario(test_case: TestCase, *, user: Any = None, note: str = "
         raise ValidationError({"scenario": f"{path.name}: {exc}"}) from None
     verification = Verification(
         test_case=test_case,
+        architecture=None,  # the PSC logic alone: the verdict counts for every architecture
         scenario=test_case.scenario,
         scenario_sha256=hashlib.sha256(data).hexdigest(),
         simcore_version=simcore.__version__,
@@ -200,14 +202,16 @@ def verify_scenarios(
     """Run the scenario of every test case (of ``test_cases``, a queryset, when given) that
     names one; return the new evidence.
 
-    With ``only_outdated`` a test case whose newest evidence is a current scenario verdict is
-    skipped, so running this twice in a row runs nothing the second time.
+    With ``only_outdated`` a test case whose newest evidence that names no architecture (the
+    kind a scenario verdict is, which counts for every architecture) is a current verdict of its
+    scenario is skipped, so running this twice in a row runs nothing the second time; evidence of
+    one architecture's run neither hides nor replaces it.
     """
     made = []
     base = TestCase.objects.all() if test_cases is None else test_cases
     for test_case in base.exclude(scenario="").order_by("identifier"):
         if only_outdated:
-            evidence = case_evidence(test_case)
+            evidence = shared_case_evidence(test_case)
             current = evidence.verification is not None and not evidence.stale_reasons
             if current and evidence.verification.scenario == test_case.scenario:
                 continue
@@ -218,39 +222,34 @@ def verify_scenarios(
 def verify_with_reference_runs(
     architecture: Any, *, user: Any = None, only_outdated: bool = True
 ) -> list[Verification]:
-    """Judge every simulated test case of the architecture's project by the newest succeeded
-    run of ``architecture`` on its test (the spec's own strategy and regen setting, as the
-    reference study runs them).
+    """Judge every simulated test case of the architecture's project by the architecture's own
+    current figure (tradestudy.figures: the newest succeeded run of its current spec with the
+    spec's own strategy and regen setting, never a sweep point).
 
-    With ``only_outdated`` a test case whose newest evidence is current is skipped, so a second
-    call after an unchanged reference study judges nothing again.
+    With ``only_outdated`` a test case whose newest evidence for this architecture is current is
+    skipped, so a second call after an unchanged reference study judges nothing again.
     """
     made = []
+    figures = figures_for(architecture)
     cases = TestCase.objects.filter(scenario="", leg__project_id=architecture.project_id)
     cases = cases.exclude(test="").exclude(metric="")
     for test_case in cases.order_by("identifier"):
         if only_outdated:
-            evidence = case_evidence(test_case)
+            evidence = case_evidence(test_case, architecture)
             if evidence.verification is not None and not evidence.stale_reasons:
                 continue
-        run = (
-            Run.objects.filter(
-                architecture=architecture,
-                test=test_case.test,
-                status="succeeded",
-                strategy="",
-                regen__isnull=True,
-            )
-            .order_by("-finished_at")
-            .first()
-        )
-        if run is not None and measured_value(test_case, run.results or {}) is not None:
-            made.append(verify_with_run(test_case, run, user=user, note="reference study"))
+        standing = figures.standing(test_case.test, key=test_case.metric)
+        # only a current figure is evidence: a stale run describes an older spec
+        if standing.current:
+            made.append(verify_with_run(test_case, standing.run, user=user, note="reference study"))
     return made
 
 
 def _create(test_case: TestCase, value: float, *, user: Any, note: str, **source: Any):
+    # the one source (a run, a test log or a validation) names the architecture judged, if any
+    (source_object,) = source.values()
     verification = Verification(
+        architecture_id=source_object.architecture_id,
         test_case=test_case,
         metric=test_case.metric,
         comparator=test_case.comparator,

@@ -1,8 +1,12 @@
-"""The requirements pages: the dashboard (status counts and a filterable list), the
-traceability matrix, each requirement's evidence chain, and the actions that add evidence
-(attach a run, run a scenario). Function views; every page needs a login, shows only the
-requirements and evidence of the user's projects (another project's requirement is a 404) and
-adds evidence only for an editor of the test case's project (a 403 otherwise)."""
+"""The requirements pages: the dashboard (status counts and a filterable list, and each
+project's design of record), the traceability matrix, each requirement's evidence chain, and the
+actions that add evidence (attach a run, run a scenario) or choose the design of record.
+Function views; every page needs a login, shows only the requirements and evidence of the
+user's projects (another project's requirement is a 404), adds evidence only for an editor of
+the test case's project and lets only an owner choose the design of record (a 403 otherwise).
+
+Statuses are those of each project's design of record (requirements_db.status); a project
+without one shows the newest evidence of any architecture, and every page says which."""
 
 from __future__ import annotations
 
@@ -16,13 +20,20 @@ from django.urls import reverse
 from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
+from evstudy.projects import services as project_services
+from evstudy.projects.models import Project
 from evstudy.web.roles import editor_somewhere, may_create, may_edit
 from requirements_db import interchange
-from requirements_db.choices import VerificationStatus
-from requirements_db.forms import AttachRunForm, RequirementFilterForm, RequirementImportForm
+from requirements_db.choices import Verdict, VerificationStatus
+from requirements_db.forms import (
+    AttachRunForm,
+    DesignOfRecordForm,
+    RequirementFilterForm,
+    RequirementImportForm,
+)
 from requirements_db.history import acting_as
-from requirements_db.models import Requirement, TestCase
-from requirements_db.status import all_requirement_statuses, requirement_status
+from requirements_db.models import Requirement, TestCase, Verification
+from requirements_db.status import design_of_record_statuses, requirement_status
 from requirements_db.verification import verify_scenarios, verify_with_run, verify_with_scenario
 from tradestudy.comparison import run_chart
 
@@ -38,12 +49,38 @@ def _test_cases(request, project=None, role=access.READ):
     return cases.filter(leg__project=project) if project is not None else cases
 
 
+def report_verdict(request, verification: Verification, text: str) -> None:
+    """A banner for new evidence: a success for a pass, a warning for a failed verdict."""
+    level = messages.success if verification.verdict == Verdict.PASSED else messages.warning
+    level(request, text)
+
+
+def _designs(request, projects, bound_form=None) -> list[dict]:
+    """Each project's design of record, with the form choosing it for an owner (``bound_form``:
+    the refused one, with its errors)."""
+    designs = []
+    for project in projects:
+        form = None
+        if access.has_role(request.user, project.pk, access.MANAGE):
+            if bound_form is not None and bound_form.project.pk == project.pk:
+                form = bound_form
+            else:
+                form = DesignOfRecordForm(project)
+        designs.append({"project": project, "form": form, "read_only": form is None})
+    return designs
+
+
 @login_required
-def dashboard(request, import_form=None):
+def dashboard(request, import_form=None, design_form=None):
     form = RequirementFilterForm(request.GET or None, user=request.user)
     data = form.cleaned_data if form.is_valid() else {}
     project = data.get("project")
-    statuses = all_requirement_statuses(requirements=_requirements(request, project))
+    statuses = design_of_record_statuses(_requirements(request, project))
+    shown_projects = (
+        access.projects_for(request.user)
+        if project is None
+        else Project.objects.filter(pk=project.pk)
+    )
     counts = {status: 0 for status in VerificationStatus.values}
     for entry in statuses.values():
         counts[entry.status] += 1
@@ -78,9 +115,37 @@ def dashboard(request, import_form=None):
             if project is not None
             else may_create(request.user),
             "import_form": import_form or RequirementImportForm(user=request.user),
+            "designs": _designs(
+                request,
+                shown_projects.distinct().select_related("design_of_record").order_by("name"),
+                design_form,
+            ),
+            "design_back": reverse("requirements_db:dashboard")
+            + (f"?project={project.pk}" if project is not None else ""),
         },
-        status=400 if import_form is not None else 200,
+        status=400 if import_form is not None or design_form is not None else 200,
     )
+
+
+@login_required
+@require_POST
+def choose_design_of_record(request, pk):
+    """An owner chooses the project's design of record among its architectures (or none)."""
+    project = get_object_or_404(access.projects_for(request.user).distinct(), pk=pk)
+    access.require(request.user, project.pk, access.MANAGE, "choosing the design of record")
+    form = DesignOfRecordForm(project, request.POST)
+    if form.is_valid():
+        architecture = form.cleaned_data["design_of_record"]
+        try:
+            project_services.choose_design_of_record(project, architecture)
+        except ValidationError as exc:
+            form.add_error("design_of_record", exc.message_dict["design_of_record"])
+        else:
+            chosen = architecture.name if architecture is not None else "none"
+            messages.success(request, f"{project.name}: design of record {chosen}")
+            return _back(request, f"{reverse('requirements_db:dashboard')}?project={project.pk}")
+    project.refresh_from_db()
+    return dashboard(request, design_form=form)
 
 
 @login_required
@@ -111,7 +176,7 @@ def import_requirements(request):
 
 @login_required
 def matrix(request):
-    statuses = all_requirement_statuses(requirements=_requirements(request))
+    statuses = design_of_record_statuses(_requirements(request))
     shown = set(_test_cases(request).values_list("pk", flat=True))
     cases = {}
     for entry in statuses.values():
@@ -129,7 +194,18 @@ def matrix(request):
                 "cells": [c.status if c.test_case.pk in linked else None for c in columns],
             }
         )
-    return render(request, "requirements_db/matrix.html", {"columns": columns, "rows": rows})
+    projects = (
+        access.projects_for(request.user)
+        .filter(pk__in={entry.requirement.project_id for entry in statuses.values()})
+        .distinct()
+        .select_related("design_of_record")
+        .order_by("name")
+    )
+    return render(
+        request,
+        "requirements_db/matrix.html",
+        {"columns": columns, "rows": rows, "designs": [{"project": p} for p in projects]},
+    )
 
 
 def _chain(status_, forms_by_case):
@@ -156,7 +232,8 @@ def _chain(status_, forms_by_case):
 
 
 def _detail(request, requirement, bound_form=None):
-    status_ = requirement_status(requirement)
+    design = requirement.project.design_of_record
+    status_ = requirement_status(requirement, architecture=design)
     # a test case or child requirement of a project the user is not in stays out of sight
     shown_cases = set(_test_cases(request).values_list("pk", flat=True))
     status_.cases = [c for c in status_.cases if c.test_case.pk in shown_cases]
@@ -170,13 +247,16 @@ def _detail(request, requirement, bound_form=None):
     if parent is not None and not _requirements(request).filter(pk=parent.pk).exists():
         parent = None
     editable = {c.test_case.pk for c in status_.cases if may_edit(request.user, c.test_case)}
+    sweep_points = request.GET.get("sweep_points") == "1"
     forms_by_case = {}
     for case in status_.cases:
         if case.test_case.is_measurable and case.test_case.pk in editable:
             if bound_form is not None and bound_form.test_case.pk == case.test_case.pk:
                 forms_by_case[case.test_case.pk] = bound_form
             else:
-                forms_by_case[case.test_case.pk] = AttachRunForm(case.test_case)
+                forms_by_case[case.test_case.pk] = AttachRunForm(
+                    case.test_case, include_sweep_points=sweep_points
+                )
     cases = _chain(status_, forms_by_case)
     return render(
         request,
@@ -189,6 +269,8 @@ def _detail(request, requirement, bound_form=None):
             "children": status_.children,
             "parent": parent,
             "editable": editable,
+            "design_of_record": design,
+            "sweep_points": sweep_points,
         },
         status=400 if bound_form is not None else 200,
     )
@@ -238,10 +320,18 @@ def attach_run(request, pk, requirement_pk):
                 form.add_error("run" if field not in form.fields else field, errors)
         else:
             measured = f"measured {verification.measured_value:g}"
-            messages.success(
+            design = requirement.project.design_of_record
+            elsewhere = (
+                f"; the status shown is the design of record's, {design.name}"
+                if design is not None and design.pk != verification.architecture_id
+                else ""
+            )
+            report_verdict(
                 request,
-                f"{test_case.identifier}: {verification.verdict} "
-                f"({verification.criterion_text}, {measured})",
+                verification,
+                f"{test_case.identifier}: {verification.verdict} on "
+                f"{verification.architecture.name} ({verification.criterion_text}, {measured})"
+                f"{elsewhere}",
             )
             return redirect("requirements_db:requirement-detail", requirement.pk)
     return _detail(request, requirement, bound_form=form)
@@ -257,8 +347,10 @@ def run_scenario(request, pk):
     except ValidationError as exc:
         messages.error(request, "; ".join(m for ms in exc.message_dict.values() for m in ms))
     else:
-        messages.success(
-            request, f"{test_case.identifier}: scenario {test_case.scenario} {verification.verdict}"
+        report_verdict(
+            request,
+            verification,
+            f"{test_case.identifier}: scenario {test_case.scenario} {verification.verdict}",
         )
     return _back(request, "requirements_db:dashboard")
 
@@ -279,10 +371,9 @@ def run_all_scenarios(request):
     if project is not None:
         cases = cases.filter(leg__project_id=int(project))
     made = verify_scenarios(user=request.user, test_cases=cases)
-    failed = sum(v.verdict == "failed" for v in made)
-    messages.success(
-        request, f"{len(made)} scenario{'s' if len(made) != 1 else ''} run, {failed} failed"
-    )
+    failed = sum(v.verdict == Verdict.FAILED for v in made)
+    level = messages.warning if failed else messages.success
+    level(request, f"{len(made)} scenario{'s' if len(made) != 1 else ''} run, {failed} failed")
     if project is not None:
         return redirect(f"{reverse('requirements_db:dashboard')}?project={project}")
     return redirect("requirements_db:dashboard")

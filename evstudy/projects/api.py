@@ -1,8 +1,9 @@
 """/api/v1/projects/ and /api/v1/memberships/: the projects a user belongs to and their members.
 
 Any signed-in user may create a project and becomes its owner; members read the project and its
-member list; owners rename it, delete it (once it is empty) and add, change and remove members.
-A member may leave a project, except its last owner.
+member list; owners rename it, choose its design of record (one of its architectures, whose
+evidence the requirement statuses show), delete it (once it is empty) and add, change and remove
+members. A member may leave a project, except its last owner.
 """
 
 from __future__ import annotations
@@ -12,18 +13,43 @@ from rest_framework import mixins, serializers, viewsets
 
 from evstudy.api.filters import Filter
 from evstudy.api.serializers import ScopedModelSerializer, ScopedPrimaryKeyRelatedField
+from tradestudy.models import Architecture
 
 from . import access, services
-from .models import Membership, Project, Role
+from .models import Membership, Project, Role, design_of_record_error
 
 
 class ProjectSerializer(serializers.ModelSerializer):
     role = serializers.SerializerMethodField(help_text="your role in the project")
+    design_of_record = ScopedPrimaryKeyRelatedField(
+        queryset=Architecture.objects.all(),
+        required=False,
+        allow_null=True,
+        help_text="the architecture of the project whose evidence the requirement statuses "
+        "show (owners choose it); null: the newest evidence of any architecture",
+    )
+    design_of_record_name = serializers.CharField(
+        source="design_of_record.name", read_only=True, allow_null=True
+    )
 
     class Meta:
         model = Project
-        fields = ["id", "name", "description", "role", "created_at"]
+        fields = [
+            "id",
+            "name",
+            "description",
+            "role",
+            "design_of_record",
+            "design_of_record_name",
+            "created_at",
+        ]
         read_only_fields = ["created_at"]
+
+    def validate_design_of_record(self, value):
+        problem = design_of_record_error(self.instance or Project(), value)
+        if problem:
+            raise serializers.ValidationError(problem)
+        return value
 
     def get_role(self, obj) -> str | None:
         request = self.context.get("request")
@@ -62,7 +88,7 @@ class MembershipSerializer(ScopedModelSerializer):
 
 
 class ProjectViewSet(viewsets.ModelViewSet):
-    queryset = Project.objects.all()
+    queryset = Project.objects.select_related("design_of_record")
     serializer_class = ProjectSerializer
     write_role = access.MANAGE  # changing or deleting a project is for its owners
     query_filters = {"name": Filter("name")}

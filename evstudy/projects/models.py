@@ -6,7 +6,8 @@ plan and evidence. Members have one role each:
 - viewer: reads everything in the project (pages, API, results, exports);
 - editor: a viewer who also creates, changes and deletes the project's objects and submits
   simulations; a job or a piece of evidence is deleted by its creator or an owner;
-- owner: an editor who also manages the members and the project itself.
+- owner: an editor who also manages the members and the project itself, and chooses its
+  design of record: the one architecture whose evidence the requirement statuses show.
 
 Library items (drive units, bodies, batteries, cycles) either belong to a project or, with no
 project, to the shared library that every signed-in user reads and only superusers change.
@@ -17,7 +18,8 @@ from __future__ import annotations
 
 from django.conf import settings
 from django.core.exceptions import ValidationError
-from django.db import models
+from django.db import IntegrityError, connection, models, transaction
+from django.utils import timezone
 
 DEFAULT_PROJECT_NAME = "Default project"
 
@@ -39,6 +41,15 @@ class Project(models.Model):
     members = models.ManyToManyField(
         settings.AUTH_USER_MODEL, through="Membership", related_name="projects"
     )
+    design_of_record = models.ForeignKey(
+        "tradestudy.Architecture",
+        on_delete=models.SET_NULL,
+        null=True,
+        blank=True,
+        related_name="+",
+        help_text="the architecture whose evidence the requirement statuses show; "
+        "blank: the newest evidence of any architecture",
+    )
 
     # evstudy.projects.access: a project is seen by its members and managed by its owners
     project_path = "pk"
@@ -48,6 +59,22 @@ class Project(models.Model):
 
     def __str__(self) -> str:
         return self.name
+
+    def clean(self) -> None:
+        super().clean()
+        problem = design_of_record_error(self, self.design_of_record)
+        if problem:
+            raise ValidationError({"design_of_record": problem})
+
+
+def design_of_record_error(project: Project, architecture: models.Model | None) -> str | None:
+    """Why ``architecture`` cannot be ``project``'s design of record (None when it can: it is
+    one of the project's architectures, or none)."""
+    if architecture is None:
+        return None
+    if project.pk is None or architecture.project_id != project.pk:
+        return f"{architecture} is not an architecture of this project"
+    return None
 
 
 class Membership(models.Model):
@@ -73,12 +100,35 @@ class Membership(models.Model):
 def default_project() -> Project:
     """The project that objects made without one go to (management commands, the admin, a
     single-team installation); made on first use."""
-    project, _ = Project.objects.get_or_create(name=DEFAULT_PROJECT_NAME)
-    return project
+    return Project.objects.get(pk=default_project_id())
 
 
 def default_project_id() -> int:
-    return default_project().pk
+    """The default project's id, the project made on first use.
+
+    Also the default of the ``project`` columns the migrations add, which run while the
+    projects table may still lack fields added to Project since: so this reads and writes only
+    the columns every version of the table has (id, name, description, created_at).
+    """
+    named = Project.objects.filter(name=DEFAULT_PROJECT_NAME).values_list("pk", flat=True)
+    pk = named.first()
+    if pk is None:
+        quote = connection.ops.quote_name
+        columns = ", ".join(quote(c) for c in ("name", "description", "created_at"))
+        try:
+            with transaction.atomic(), connection.cursor() as cursor:
+                cursor.execute(
+                    f"INSERT INTO {quote(Project._meta.db_table)} ({columns}) VALUES (%s, %s, %s)",
+                    [
+                        DEFAULT_PROJECT_NAME,
+                        "",
+                        connection.ops.adapt_datetimefield_value(timezone.now()),
+                    ],
+                )
+        except IntegrityError:
+            pass  # made at the same moment by another process
+        pk = named.first()
+    return pk
 
 
 def unique_in_project(instance: models.Model, field: str) -> None:

@@ -1,11 +1,12 @@
-"""Changing who is in a project: the rules the API and the pages share."""
+"""Changing who is in a project, and its design of record: the rules the API and the pages
+share."""
 
 from __future__ import annotations
 
 from django.core.exceptions import ValidationError
 from django.db import transaction
 
-from .models import Membership, Project, Role
+from .models import Membership, Project, Role, design_of_record_error
 
 LAST_OWNER = "a project keeps at least one owner: make another member owner first"
 
@@ -17,6 +18,18 @@ def create_project(user, name: str, description: str = "") -> Project:
     project.full_clean()
     project.save()
     Membership.objects.create(project=project, user=user, role=Role.OWNER)
+    return project
+
+
+@transaction.atomic
+def choose_design_of_record(project: Project, architecture) -> Project:
+    """Make ``architecture`` (one of the project's, or None) its design of record
+    (ValidationError on design_of_record for another project's)."""
+    problem = design_of_record_error(project, architecture)
+    if problem:
+        raise ValidationError({"design_of_record": problem})
+    project.design_of_record = architecture
+    project.save(update_fields=["design_of_record"])
     return project
 
 

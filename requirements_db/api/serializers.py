@@ -51,10 +51,12 @@ class RequirementSerializer(ModelCleanSerializer):
         serializers.ChoiceField(choices=["verified", "failed", "not_verified", "stale"])
     )
     def get_status(self, obj) -> str:
+        """The status for the design of record of the requirement's project (for the newest
+        evidence of any architecture when it has none)."""
         statuses = self.context.get("statuses")
         if statuses is not None and obj.pk in statuses:
             return statuses[obj.pk]
-        return requirement_status(obj).status
+        return requirement_status(obj, architecture=obj.project.design_of_record_id).status
 
     @extend_schema_field({"type": "object", "additionalProperties": {"type": "string"}})
     def get_links(self, obj) -> dict:
@@ -130,6 +132,15 @@ class VerificationSerializer(ScopedModelSerializer):
         allow_blank=True,
         read_only=True,
     )
+    architecture = serializers.PrimaryKeyRelatedField(
+        read_only=True,
+        allow_null=True,
+        help_text="the architecture judged (its source's); null for a scenario verdict or a test "
+        "log of no architecture, which count for every architecture",
+    )
+    architecture_name = serializers.CharField(
+        source="architecture.name", read_only=True, allow_null=True
+    )
     stale = serializers.SerializerMethodField()
     stale_reasons = serializers.SerializerMethodField()
 
@@ -141,6 +152,8 @@ class VerificationSerializer(ScopedModelSerializer):
             "run",
             "test_log",
             "validation",
+            "architecture",
+            "architecture_name",
             "scenario",
             "note",
             "metric",
@@ -220,5 +233,9 @@ class EvidenceSerializer(serializers.Serializer):
     requirement = serializers.IntegerField()
     identifier = serializers.CharField()
     status = serializers.CharField()
+    design_of_record = serializers.IntegerField(
+        allow_null=True, help_text="the architecture the status is for; null: any architecture"
+    )
+    design_of_record_name = serializers.CharField(allow_null=True)
     cases = EvidenceCaseSerializer(many=True)
     children = serializers.ListField(child=serializers.DictField())

@@ -6,6 +6,10 @@ shows what it was judged against even after the test case changes; the change ma
 evidence stale (requirements_db.status.staleness). A scenario verdict has no metric: it is
 the scenario's own pass/fail, and the evidence keeps the scenario file's SHA-256 and the simcore
 version that ran it, so editing either makes it stale.
+
+Evidence names the architecture it was judged on (the run's, the test log's or the validation's),
+and a status is computed for one architecture at a time (requirements_db.status). Evidence that
+names none - a scenario verdict, a test log of no architecture - counts for every architecture.
 """
 
 from __future__ import annotations
@@ -73,6 +77,17 @@ class Verification(models.Model):
         blank=True,
         related_name="verifications",
         help_text="a model validation whose NCCP or r is the measured value",
+    )
+    # PROTECT: evidence judged on an architecture must not turn, by the architecture's deletion,
+    # into evidence that names none, which would count for every architecture.
+    architecture = models.ForeignKey(
+        "tradestudy.Architecture",
+        on_delete=models.PROTECT,
+        null=True,
+        blank=True,
+        related_name="verifications",
+        help_text="the architecture the evidence was judged on (its source's); empty for a "
+        "scenario verdict or a test log of no architecture, which count for every architecture",
     )
     scenario = models.CharField(
         max_length=100, blank=True, help_text="the scenario run, by its fixtures/scenarios name"

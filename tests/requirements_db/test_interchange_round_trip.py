@@ -1,6 +1,7 @@
 """Requirements and test cases round-trip through CSV and ReqIF: export, import into an empty
 database, export again gives the same content; a bad file names its line or element and
-writes nothing."""
+writes nothing. The export carries each piece of evidence with its architecture, which import
+reads and leaves out, and a file without them imports the same."""
 
 import csv
 import os
@@ -14,9 +15,11 @@ from django.core.files.uploadedfile import SimpleUploadedFile
 from django.core.management import CommandError, call_command
 
 from requirements_db import interchange
-from requirements_db.models import Requirement, TestCase, TestLeg
+from requirements_db.models import Requirement, TestCase, TestLeg, TestLog, Verification
 from requirements_db.requirement_sets import load_requirement_set
+from requirements_db.verification import verify_with_run, verify_with_test_log
 from tests.members import join
+from tests.requirements_factories import architecture_named, succeeded_run
 
 pytestmark = pytest.mark.django_db
 
@@ -119,7 +122,7 @@ def test_reqif_round_trips_through_an_empty_database(requirement_set):
     assert (case.leg.identifier, case.threshold) == ("TL-VAL", 0.9)
 
 
-def test_the_reqif_export_is_valid_against_the_reqif_schema(requirement_set, tmp_path):
+def reqif_schema_errors(tmp_path) -> list:
     path = tmp_path / "export.reqif"
     path.write_text(interchange.export_text("reqif"), encoding="utf-8")
     root = reqif.PATH_TO_REQIF_ROOT
@@ -129,7 +132,11 @@ def test_the_reqif_export_is_valid_against_the_reqif_schema(requirement_set, tmp
         schema = xmlschema.XMLSchema(os.path.join(root, "reqif", "reqif_schema", "reqif.xsd"))
     finally:
         os.chdir(here)
-    assert list(schema.iter_errors(str(path))) == []
+    return list(schema.iter_errors(str(path)))
+
+
+def test_the_reqif_export_is_valid_against_the_reqif_schema(requirement_set, tmp_path):
+    assert reqif_schema_errors(tmp_path) == []
 
 
 def bad_csv(row_index: int, column: str, value: str) -> tuple[str, int]:
@@ -219,3 +226,76 @@ def test_the_commands_export_and_import(requirement_set, tmp_path):
     broken.write_text("type,identifier\nwish,X\n")
     with pytest.raises(CommandError, match="line 2"):
         call_command("import_requirements", str(broken))
+
+
+@pytest.fixture
+def evidence(requirement_set):
+    """Two pieces of evidence on the shipped IVM-60 test case: Arch 1's run and a test log of
+    no architecture."""
+    case = TestCase.objects.filter(metric="ivm60_s").order_by("identifier").first()
+    run = succeeded_run(architecture_named("Arch 1"), {"ivm60_s": 6.1})
+    verify_with_run(case, run)
+    verify_with_test_log(case, TestLog.objects.create(name="rig", values={"ivm60_s": 7.0}))
+    return case
+
+
+def test_it_exports_the_architecture_of_each_piece_of_evidence(evidence):
+    exported = interchange.export_set()["evidence"]
+    assert [(e["test_case"], e["architecture"], e["source"]) for e in exported] == [
+        (evidence.identifier, "Arch 1", "run"),
+        (evidence.identifier, "", "test_log"),
+    ]
+    rows = list(csv.DictReader(StringIO(interchange.export_text("csv"))))
+    assert [(r["test_case"], r["architecture"]) for r in rows if r["type"] == "evidence"] == [
+        (evidence.identifier, "Arch 1"),
+        (evidence.identifier, ""),
+    ]
+    reqif_text = interchange.export_text("reqif")
+    assert 'LONG-NAME="evstudy.architecture"' in reqif_text
+    assert 'THE-VALUE="Arch 1"' in reqif_text
+    # both formats read the evidence back as exported
+    assert interchange.from_csv(interchange.export_text("csv"))[0]["evidence"] == exported
+    assert interchange.from_reqif(reqif_text)[0]["evidence"] == exported
+
+
+def test_it_writes_evidence_in_valid_reqif(evidence, tmp_path):
+    assert reqif_schema_errors(tmp_path) == []
+
+
+@pytest.mark.parametrize("file_format", ["csv", "reqif"])
+def test_it_imports_an_export_with_evidence_without_making_evidence(evidence, file_format):
+    text = interchange.export_text(file_format)
+    plan = {k: v for k, v in interchange.export_set().items() if k != "evidence"}
+    empty_database()
+    interchange.import_text(text, file_format)
+    again = interchange.export_set()
+    assert again["evidence"] == [] and Verification.objects.count() == 0
+    assert {k: v for k, v in again.items() if k != "evidence"} == plan
+
+
+def test_it_imports_a_file_without_the_evidence_columns(evidence):
+    """A file written before evidence was exported (no evidence rows, no architecture column),
+    and one whose evidence rows have no architecture column."""
+    plan = {k: v for k, v in interchange.export_set().items() if k != "evidence"}
+    rows = list(csv.reader(StringIO(interchange.export_text("csv"))))
+    header = rows[0]
+    evidence_only = ("test_case", "architecture", "source", "measured_value", "verdict")
+    old = [c for c in header if c not in (*evidence_only, "judged_at")]
+    keep = [header.index(c) for c in old]
+    out = StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(old)
+    writer.writerows([row[i] for i in keep] for row in rows[1:] if row[0] != "evidence")
+    empty_database()
+    interchange.import_text(out.getvalue(), "csv")
+    assert {k: v for k, v in interchange.export_set().items() if k != "evidence"} == plan
+
+    no_architecture = [c for c in header if c != "architecture"]
+    keep = [header.index(c) for c in no_architecture]
+    out = StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(no_architecture)
+    writer.writerows([row[i] for i in keep] for row in rows[1:])
+    data, _ = interchange.from_csv(out.getvalue())
+    assert len(data["evidence"]) == 2 and "architecture" not in data["evidence"][0]
+    assert interchange.import_text(out.getvalue(), "csv") == {"created": 0, "changed": 0}

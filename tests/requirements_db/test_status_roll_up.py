@@ -69,8 +69,10 @@ def test_it_goes_stale_when_the_architecture_changes(requirement, linked_case, r
     document = run.architecture.to_spec()
     document["body"]["mass_kg"] += 100
     architecture_from_spec(document, architecture=run.architecture)
+    mass = document["body"]["mass_kg"]
     assert staleness(verification) == [
-        f"architecture {run.architecture.name!r} changed after the run"
+        f"architecture {run.architecture.name!r} changed after the run: "
+        f"body.mass_kg {mass - 100:g} -> {mass:g}"
     ]
     assert requirement_status(requirement).status == "stale"
 

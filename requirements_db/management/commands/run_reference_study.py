@@ -1,6 +1,7 @@
 """``manage.py run_reference_study``: run the reference studies in this process through simcore,
 then the PSC logic scenarios the test plan names (requirements_db.verification.verify_scenarios),
-and judge the simulated test cases on the runs of the architecture the risk matrix prefers.
+and judge the simulated test cases on the runs of the architecture the risk matrix prefers,
+which becomes the default project's design of record unless an owner chose one.
 
 Runs that already succeeded for the same spec and simcore version are kept, and a scenario whose
 newest verdict is still current is not run again, so a second call only runs what is new;
@@ -10,6 +11,7 @@ newest verdict is still current is not run again, so a second call only runs wha
 from django.core.management.base import BaseCommand, CommandError
 
 from evstudy.projects.models import default_project
+from evstudy.projects.services import choose_design_of_record
 from requirements_db.models import TestCase
 from requirements_db.verification import verify_scenarios, verify_with_reference_runs
 from tradestudy.models import RiskMatrix, Study
@@ -54,8 +56,14 @@ class Command(BaseCommand):
         matrix = RiskMatrix.objects.filter(project=default_project()).order_by("id").first()
         preferred = risk_summary(matrix).preferred if matrix is not None else None
         if preferred is not None:
-            judged = verify_with_reference_runs(preferred, only_outdated=not force)
+            project = default_project()
+            if project.design_of_record_id is None:  # an owner's choice is kept
+                choose_design_of_record(project, preferred)
+                self.stdout.write(f"Design of record: {preferred.name}")
+            project.refresh_from_db()
+            design = project.design_of_record or preferred
+            judged = verify_with_reference_runs(design, only_outdated=not force)
             passed = sum(v.verdict == "passed" for v in judged)
             self.stdout.write(
-                f"Test cases judged on {preferred.name}: {len(judged)} ({passed} passed)"
+                f"Test cases judged on {design.name}: {len(judged)} ({passed} passed)"
             )
