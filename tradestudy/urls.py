@@ -2,9 +2,11 @@
 
 from django.urls import path
 
+from tradestudy.architectures import edit as architecture_edit
 from tradestudy.architectures import views as architecture_views
 from tradestudy.calibration import views as calibration_views
 from tradestudy.jobs import views as run_views
+from tradestudy.library import part_views
 from tradestudy.library import views as library_views
 from tradestudy.risk import views as risk_views
 from tradestudy.studies import views as study_views
@@ -14,6 +16,12 @@ from tradestudy.validation import views as validation_views
 app_name = "tradestudy"
 
 urlpatterns = [
+    path("architectures/", architecture_views.architecture_list, name="architecture-list"),
+    path(
+        "architectures/<int:pk>/",
+        architecture_views.architecture_detail,
+        name="architecture-detail",
+    ),
     path("architectures/compare/", architecture_views.compare, name="compare"),
     path("architectures/compare/run-missing/", architecture_views.run_missing, name="run-missing"),
     path("architectures/new/", architecture_views.architecture_new, name="architecture-new"),
@@ -43,5 +51,61 @@ urlpatterns = [
     path("calibrations/new/", calibration_views.calibration_new, name="calibration-new"),
     path(
         "calibrations/<uuid:pk>/", calibration_views.calibration_detail, name="calibration-detail"
+    ),
+    # library parts
+    path(
+        "library/drive-units/", part_views.part_list, {"kind": "drive-unit"}, name="drive-unit-list"
+    ),
+    path(
+        "library/drive-units/new/",
+        part_views.part_new,
+        {"kind": "drive-unit"},
+        name="drive-unit-new",
+    ),
+    path(
+        "library/drive-units/<int:pk>/",
+        part_views.part_detail,
+        {"kind": "drive-unit"},
+        name="drive-unit-detail",
+    ),
+    path(
+        "library/drive-units/<int:pk>/edit/",
+        part_views.part_edit,
+        {"kind": "drive-unit"},
+        name="drive-unit-edit",
+    ),
+    path("library/bodies/", part_views.part_list, {"kind": "body"}, name="body-list"),
+    path("library/bodies/new/", part_views.part_new, {"kind": "body"}, name="body-new"),
+    path("library/bodies/<int:pk>/", part_views.part_detail, {"kind": "body"}, name="body-detail"),
+    path("library/bodies/<int:pk>/edit/", part_views.part_edit, {"kind": "body"}, name="body-edit"),
+    path("library/batteries/", part_views.part_list, {"kind": "battery"}, name="battery-list"),
+    path("library/batteries/new/", part_views.part_new, {"kind": "battery"}, name="battery-new"),
+    path(
+        "library/batteries/<int:pk>/",
+        part_views.part_detail,
+        {"kind": "battery"},
+        name="battery-detail",
+    ),
+    path(
+        "library/batteries/<int:pk>/edit/",
+        part_views.part_edit,
+        {"kind": "battery"},
+        name="battery-edit",
+    ),
+    # architecture edit and spec document
+    path(
+        "architectures/<int:pk>/edit/",
+        architecture_edit.architecture_edit,
+        name="architecture-edit",
+    ),
+    path(
+        "architectures/<int:pk>/spec.json",
+        architecture_edit.architecture_spec_download,
+        name="architecture-spec-download",
+    ),
+    path(
+        "architectures/<int:pk>/spec/",
+        architecture_edit.architecture_spec_upload,
+        name="architecture-spec-upload",
     ),
 ]

@@ -69,15 +69,18 @@ def runner(monkeypatch, settings, transactional_db):
     assert fresh.join(timeout_s=60)
 
 
+# The reference data and the engineer ask for ``db``: a test that is only the Django client's
+# rolls back at its end, and one with a live server or the runner (which ask for
+# transactional_db) gets a transactional database instead, flushed at its end.
 @pytest.fixture
-def reference_data(transactional_db):
+def reference_data(db):
     from requirements_db.reference_data import load_reference_data
 
     load_reference_data(Path(django_settings.BASE_DIR) / "fixtures")
 
 
 @pytest.fixture
-def engineer(transactional_db):
+def engineer(db):
     """An owner of the default project, where the reference data lands."""
     from django.contrib.auth import get_user_model
 

@@ -2,37 +2,50 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from django.contrib import messages
 from django.contrib.auth.decorators import login_required
 from django.db import transaction
 from django.http import Http404
-from django.shortcuts import redirect, render
-from django.urls import reverse
+from django.shortcuts import get_object_or_404, redirect, render
+from django.urls import NoReverseMatch, reverse
 from django.utils import timezone
 from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
-from evstudy.web.roles import editor_somewhere, may_edit
+from evstudy.web.roles import editor_somewhere, may_create, may_edit
 from simcore.errors import SpecError
+from tradestudy import summary
 from tradestudy.architectures.forms import (
     ArchitectureForm,
     CompareForm,
     FastsimImportForm,
     RunMissingForm,
+    spec_label,
 )
 from tradestudy.architectures.services import architecture_from_spec
-from tradestudy.comparison import (
-    comparison,
-    missing_combinations,
-    runs_by_architecture,
-)
+from tradestudy.comparison import HEADLINE, comparison, missing_combinations
+from tradestudy.figures import figures_for, figures_of, leaves
 from tradestudy.models import Architecture, Study
 from tradestudy.studies import services as study_services
+
+# Sections other apps add to the comparison and to an architecture's page: each is called as
+# ``section(request, architectures)`` and returns HTML ("" for nothing). The requirements app
+# adds which candidates meet which requirement (requirements_db.compliance).
+COMPARE_SECTIONS: list[Callable[..., str]] = []
+ARCHITECTURE_SECTIONS: list[Callable[..., str]] = []
 
 
 @login_required
 def compare(request):
-    form = CompareForm(request.GET or None, user=request.user)
+    if "with" in request.GET and "architectures" not in request.GET:
+        # "compare with others" from an architecture's page: it ticked, the user adds more
+        form = CompareForm(
+            initial={"architectures": request.GET.getlist("with")}, user=request.user
+        )
+    else:
+        form = CompareForm(request.GET or None, user=request.user)
     context = {"form": form}
     if form.is_valid():
         architectures = list(
@@ -40,11 +53,18 @@ def compare(request):
                 "body", "battery", "front_drive_unit", "rear_drive_unit", "project"
             )
         )
-        context.update(comparison(architectures, form.cleaned_data["cycle"]))
+        baseline = form.cleaned_data["baseline"]
+        index = next((i for i, a in enumerate(architectures) if a.pk == baseline), 0)
+        context.update(comparison(architectures, form.cleaned_data["cycle"], index))
         context["cycle"] = form.cleaned_data["cycle"]
         projects = {a.project_id for a in architectures}
         context["may_run_missing"] = len(projects) == 1 and may_edit(request.user, architectures[0])
         context["several_projects"] = len(projects) > 1
+        context["compliance_url"] = _compliance_url(architectures)
+        context["winners"] = summary.figure_winners(architectures, context["figure_rows"])
+        context["risk_verdicts"] = summary.risk_verdicts(architectures, request.user)
+        context["trade_off_verdicts"] = summary.trade_off_verdicts(architectures, request.user)
+        context["sections"] = [section(request, architectures) for section in COMPARE_SECTIONS]
     return render(request, "tradestudy/compare.html", context)
 
 
@@ -66,7 +86,7 @@ def run_missing(request):
     except access.ProjectChoiceError as exc:
         messages.error(request, f"the missing runs form one study, in one project: {exc}")
         return redirect(compare_url(architectures))
-    missing = missing_combinations(runs_by_architecture(architectures))
+    missing = missing_combinations(figures_of(architectures))
     if not missing:
         messages.info(request, "every figure of the comparison is there already")
         return redirect(compare_url(architectures))
@@ -160,3 +180,131 @@ def architecture_import_fastsim(request):
         {"form": ArchitectureForm(user=request.user), "fastsim_form": form},
         status=400,
     )
+
+
+# ---------------------------------------------------------------------------------------------
+# The architecture pages: the list with headline figures, and one architecture
+
+
+def _architectures(request):
+    rows = Architecture.objects.select_related(
+        "project", "body", "battery", "front_drive_unit", "rear_drive_unit", "derived_from"
+    )
+    return access.visible(rows, request.user)
+
+
+@login_required
+def architecture_list(request):
+    """Every architecture of the user's projects: layout, mass, units, battery and its own
+    headline figures (stale ones marked)."""
+    architectures = list(_architectures(request).order_by("project__name", "name"))
+    table = figures_of(architectures)
+    headline = [(proc, fig) for proc, fig in HEADLINE]
+    rows = [
+        {
+            "architecture": entry.architecture,
+            "units": [(axle, unit) for axle, unit in entry.architecture.drive_units_by_axle()],
+            "cells": [entry.figure(proc.name, fig.key).cell() for proc, fig in headline],
+        }
+        for entry in table
+    ]
+    columns = [{"label": fig.label, "unit": fig.unit} for _, fig in headline]
+    return render(
+        request,
+        "tradestudy/architecture_list.html",
+        {"rows": rows, "columns": columns, "may_create": may_create(request.user)},
+    )
+
+
+def spec_sections(document: dict) -> list[dict]:
+    """The spec document as readable sections of (label, value) rows."""
+
+    def rows(values: dict) -> list[tuple[str, str]]:
+        out = []
+        for key, value in values.items():
+            if key in ("axle", "name", "notes"):
+                continue
+            for path, leaf in leaves(value, key):
+                out.append((" / ".join(spec_label(part) for part in path.split(".")), _show(leaf)))
+        return out
+
+    sections = [{"title": "Body", "rows": rows(document.get("body") or {})}]
+    battery = document.get("battery")
+    sections.append(
+        {
+            "title": "Battery",
+            "rows": rows(battery) if battery else [("", "simcore's default battery")],
+        }
+    )
+    for unit in document.get("drive_units") or []:
+        title = f"{unit.get('axle', '').capitalize()} drive unit: {unit.get('name') or 'generic'}"
+        sections.append({"title": title, "rows": rows(unit)})
+    for key, title in (("controller", "Controller"), ("environment", "Environment")):
+        values = document.get(key)
+        sections.append(
+            {"title": title, "rows": rows(values) if values else [("", "simcore's defaults")]}
+        )
+    return sections
+
+
+def _show(value) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list):
+        shown = ", ".join(_show(v) for v in value[:8])
+        return f"[{shown}{', ...' if len(value) > 8 else ''}] ({len(value)} values)"
+    return "-" if value is None else str(value)
+
+
+@login_required
+def architecture_detail(request, pk: int):
+    architecture = get_object_or_404(_architectures(request), pk=pk)
+    entry = figures_for(architecture)
+    figures = [item for item in entry.figures() if item.value is not None or item.figure.headline]
+    cells = [(item, item.cell()) for item in figures]
+    missing = missing_combinations([entry])
+    stale = sum(1 for item in figures if item.value is not None and not item.current)
+    context = {
+        "architecture": architecture,
+        "figures": cells,
+        "stale_count": stale,
+        "missing_count": len(missing),
+        "sections": spec_sections(entry.spec),
+        "studies": architecture.studies.order_by("-created_at")[:20],
+        "sweeps": architecture.sweeps.order_by("-created_at")[:20],
+        "calibrations": architecture.calibrations.order_by("-created_at")[:20],
+        "derived": architecture.derived_versions.order_by("name"),
+        "may_edit": may_edit(request.user, architecture),
+        "unit_links": _unit_links(architecture),
+        "compliance_url": _compliance_url([architecture]),
+        "extra_sections": [section(request, [architecture]) for section in ARCHITECTURE_SECTIONS],
+    }
+    return render(request, "tradestudy/architecture_detail.html", context)
+
+
+def _unit_links(architecture: Architecture) -> list[tuple[str, str, str]]:
+    """(what, name, library page URL) of the architecture's library parts."""
+    parts = [("body", architecture.body, "body-detail")]
+    if architecture.battery is not None:
+        parts.append(("battery", architecture.battery, "battery-detail"))
+    for axle, unit in architecture.drive_units_by_axle():
+        parts.append((f"{axle} drive unit", unit, "drive-unit-detail"))
+    links = []
+    for what, part, name in parts:
+        try:
+            url = reverse(f"tradestudy:{name}", args=[part.pk])
+        except NoReverseMatch:
+            url = ""
+        links.append((what, str(part.name or "generic"), url))
+    return links
+
+
+def _compliance_url(architectures) -> str:
+    """The compliance matrix of these architectures ("" while there is no such page)."""
+    try:
+        base = reverse("requirements_db:compliance")
+    except NoReverseMatch:
+        return ""
+    return f"{base}?architectures={','.join(str(a.pk) for a in architectures)}"
