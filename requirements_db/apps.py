@@ -1,5 +1,6 @@
-"""App configuration for requirements_db; connects the change-history signal handlers
-and adds the evidence section to a validation's page."""
+"""App configuration for requirements_db; connects the change-history signal handlers and
+adds its sections to other apps' pages: the evidence of a validation, and the compliance of
+the architectures compared or shown."""
 
 from django.apps import AppConfig
 
@@ -11,10 +12,17 @@ class RequirementsDbConfig(AppConfig):
 
     def ready(self) -> None:
         # Django's app registry is ready only now: the modules below import models.
+        from tradestudy.architectures.views import ARCHITECTURE_SECTIONS, COMPARE_SECTIONS
         from tradestudy.validation.views import PAGE_SECTIONS
 
-        from . import history, validation_evidence
+        from . import compliance_views, history, validation_evidence
 
         history.connect()
-        if validation_evidence.evidence_section not in PAGE_SECTIONS:  # ready() may run twice
-            PAGE_SECTIONS.append(validation_evidence.evidence_section)
+        # ready() may run twice: each section is added once
+        for sections, section in (
+            (PAGE_SECTIONS, validation_evidence.evidence_section),
+            (COMPARE_SECTIONS, compliance_views.compliance_section),
+            (ARCHITECTURE_SECTIONS, compliance_views.compliance_section),
+        ):
+            if section not in sections:
+                sections.append(section)

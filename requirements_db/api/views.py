@@ -31,7 +31,7 @@ from requirements_db.choices import (
 )
 from requirements_db.history import acting_as, history_of
 from requirements_db.models import Requirement, TestCase, TestLeg, TestLog, Verification
-from requirements_db.status import requirement_status, status_counts
+from requirements_db.status import design_of_record_statuses, requirement_status
 from requirements_db.test_logs import TestLogError, parse_test_log
 from requirements_db.verification import (
     verify_with_run,
@@ -42,6 +42,7 @@ from requirements_db.verification import (
 from tradestudy.models import Architecture
 
 from . import serializers as s
+from .compliance import ROUTES as COMPLIANCE_ROUTES
 
 
 class ReqIFRenderer(BaseRenderer):
@@ -81,7 +82,12 @@ class HistoryAttributionMixin:
 
 
 class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
-    queryset = Requirement.objects.prefetch_related("test_cases")
+    """Requirements; ``status`` is the status for the design of record of the requirement's
+    project (for the newest evidence of any architecture when the project has none)."""
+
+    queryset = Requirement.objects.select_related("project__design_of_record").prefetch_related(
+        "test_cases"
+    )
     serializer_class = s.RequirementSerializer
     query_filters = {
         "category": Filter("category", choices=tuple(Category.values)),
@@ -114,7 +120,7 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
                 raise ValidationError(
                     {"status": [f"must be one of {', '.join(VerificationStatus.values)}"]}
                 )
-            statuses = {r.pk: requirement_status(r).status for r in queryset}
+            statuses = self._status_of(queryset)
             self._statuses = statuses
             queryset = queryset.filter(pk__in=[pk for pk, st in statuses.items() if st == wanted])
         return queryset
@@ -123,6 +129,19 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
         context = super().get_serializer_context()
         context["statuses"] = getattr(self, "_statuses", None)
         return context
+
+    def _status_of(self, queryset) -> dict[int, str]:
+        """The status of each requirement of ``queryset`` for its project's design of record,
+        rolled up over every requirement of those projects the user sees: a filter on the
+        list does not hide a parent's children from its roll-up."""
+        projects = queryset.values("project")
+        seen = access.visible(Requirement.objects.filter(project__in=projects), self.request.user)
+        wanted = set(queryset.values_list("pk", flat=True))
+        return {
+            pk: entry.status
+            for pk, entry in design_of_record_statuses(seen).items()
+            if pk in wanted
+        }
 
     def _project_read(self) -> int:
         """The ``?project=`` to read (one of the user's projects), or the only one they see."""
@@ -144,8 +163,12 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
     )
     @action(detail=False, url_path="status-counts", pagination_class=None)
     def status_counts(self, request):
-        """How many requirements are verified, failed, not verified and stale."""
-        return Response(status_counts(self.filter_queryset(self.get_queryset())))
+        """How many requirements are verified, failed, not verified and stale (each for the
+        design of record of its project)."""
+        counts = {status: 0 for status in VerificationStatus.values}
+        for status_ in self._status_of(self.filter_queryset(self.get_queryset())).values():
+            counts[status_] += 1
+        return Response(counts)
 
     @extend_schema(
         parameters=[
@@ -228,24 +251,25 @@ class RequirementViewSet(HistoryAttributionMixin, viewsets.ModelViewSet):
     @extend_schema(responses={200: s.EvidenceSerializer})
     @action(detail=True)
     def evidence(self, request, pk=None):
-        """The evidence chain: requirement -> test cases -> newest result -> architecture."""
-        return Response(evidence_body(requirement_status(self.get_object()), self))
+        """The evidence chain: requirement -> test cases -> newest result -> architecture, for
+        the design of record of the requirement's project."""
+        requirement = self.get_object()
+        design = requirement.project.design_of_record
+        status_ = requirement_status(requirement, architecture=design)
+        return Response(evidence_body(status_, self, design))
 
 
-def evidence_body(status_: object, view) -> dict:
+def evidence_body(status_: object, view, design: Architecture | None = None) -> dict:
+    """The evidence chain of a requirement status computed for ``design`` (None: for the
+    newest evidence of any architecture)."""
     context = view.get_serializer_context()
     cases = []
     for case in status_.cases:
         verification = case.verification
+        # a scenario verdict names no architecture, a test log may name none
         architecture = None
-        if verification is not None and verification.run_id:
-            architecture = verification.run.architecture.name
-        elif verification is not None and verification.validation_id:
-            architecture = verification.validation.architecture.name
-        elif verification is not None and verification.test_log_id:
-            # a scenario has no architecture, a test log may name none
-            log_architecture = verification.test_log.architecture
-            architecture = log_architecture.name if log_architecture else None
+        if verification is not None and verification.architecture is not None:
+            architecture = verification.architecture.name
         cases.append(
             {
                 "test_case": case.test_case.pk,
@@ -262,8 +286,10 @@ def evidence_body(status_: object, view) -> dict:
         "requirement": status_.requirement.pk,
         "identifier": status_.requirement.identifier,
         "status": status_.status,
+        "design_of_record": design.pk if design is not None else None,
+        "design_of_record_name": design.name if design is not None else None,
         "cases": cases,
-        "children": [evidence_body(child, view) for child in status_.children],
+        "children": [evidence_body(child, view, design) for child in status_.children],
     }
 
 
@@ -364,7 +390,7 @@ class VerificationViewSet(
     computed."""
 
     queryset = Verification.objects.select_related(
-        "test_case", "run__architecture", "test_log", "validation__architecture"
+        "test_case", "architecture", "run__architecture", "test_log", "validation__architecture"
     )
     serializer_class = s.VerificationSerializer
     delete_own = True  # jobs and evidence: deleted by their creator or an owner
@@ -372,6 +398,9 @@ class VerificationViewSet(
         "test_case": Filter("test_case_id", int),
         "requirement": Filter("test_case__requirements__id", int),
         "verdict": Filter("verdict", choices=tuple(Verdict.values)),
+        "architecture": Filter(
+            "architecture_id", int, description="only the evidence judged on this architecture"
+        ),
     }
 
     def perform_create(self, serializer):
@@ -402,4 +431,5 @@ ROUTES = [
     ("test-cases", TestCaseViewSet, "testcase"),
     ("test-logs", TestLogViewSet, "testlog"),
     ("verifications", VerificationViewSet, "verification"),
+    *COMPLIANCE_ROUTES,
 ]

@@ -267,7 +267,7 @@ ENDPOINTS: list[Endpoint] = [
         body=lambda w: {"name": "Uploaded", "project": w.p.pk, "file": upload("c.csv", CYCLE_CSV)},
     ),
     # ---- architectures
-    *list_and_read("architecture", "architecture", "spec"),
+    *list_and_read("architecture", "architecture", "spec", "figures"),
     Endpoint(
         "architecture-list",
         "POST",
@@ -547,6 +547,14 @@ ENDPOINTS: list[Endpoint] = [
         ref="test_case",
     ),
     Endpoint("verification-detail", "DELETE", DELETE, target="verification"),
+    # ---- the compliance matrix: an unseen architecture is a reference that does not exist
+    Endpoint(
+        "compliance-list",
+        "GET",
+        dict(owner=200, editor=200, viewer=200, outsider=400),
+        query=lambda w: {"architectures": pk("architecture")(w)},
+        ref="architectures",
+    ),
 ]
 
 
