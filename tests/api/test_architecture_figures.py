@@ -6,25 +6,11 @@ from datetime import timedelta
 import pytest
 from django.utils import timezone
 
-import simcore
 from simcore import procedures
-from tradestudy.models import Run, Sweep
+from tests.tradestudy.architectures.test_own_figures import a_run
+from tradestudy.models import Sweep
 
 pytestmark = pytest.mark.django_db
-
-
-def a_run(architecture, test, results, **fields):
-    values = {
-        "architecture": architecture,
-        "test": test,
-        "status": "succeeded",
-        "results": results,
-        "spec": architecture.to_spec(),
-        "simcore_version": simcore.__version__,
-        "finished_at": timezone.now(),
-    }
-    values.update(fields)
-    return Run.objects.create(**values)
 
 
 def figures(api, architecture, query=""):
