@@ -105,7 +105,8 @@ def expand(document: VehicleSpec | dict, axes: Sequence[SweepAxis]) -> list[Swee
     """The points of a sweep over one or two axes (the full grid, the first axis slowest).
 
     Each point's document is a deep copy of ``document`` with the swept values set; it is not
-    validated here (a value out of the schema's bounds fails when the point is run, naming the
+    validated here (the web app refuses a sweep whose corner points are not valid specs; here a
+    value out of the schema's bounds fails when the point is run, naming the
     field). A bad path raises :class:`SimcoreInputError` naming it.
     """
     document = as_document(document)

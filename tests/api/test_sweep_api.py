@@ -68,7 +68,7 @@ def test_it_runs_a_two_parameter_sweep_and_tabulates_it_with_the_front(api, arch
     assert other["front"] == [max(ivm60, key=ivm60.get)]
 
 
-def test_a_point_out_of_bounds_fails_alone(api, architecture, runner):
+def test_a_point_out_of_bounds_is_refused_naming_it_and_nothing_is_queued(api, architecture):
     response = api.post(
         "/api/v1/sweeps/",
         {
@@ -78,13 +78,10 @@ def test_a_point_out_of_bounds_fails_alone(api, architecture, runner):
         },
         format="json",
     )
-    assert response.status_code == 202, response.content
-    assert runner.join(timeout_s=60)
-    shown = api.get(response["Location"]).json()
-    assert (shown["status"], shown["progress"]) == ("failed", 100)
-    points = api.get(shown["links"]["results"]).json()["points"]
-    assert points[0]["status"] == "failed" and "body.mass_kg" in points[0]["error"]
-    assert points[1]["status"] == "succeeded"
+    assert response.status_code == 400, response.content
+    (message,) = response.json()["parameters"]
+    assert message == "the point body.mass_kg = -5: body.mass_kg: must be > 0 (got -5)"
+    assert not Sweep.objects.exists() and not Run.objects.exists()
 
 
 @pytest.mark.parametrize(

@@ -14,7 +14,7 @@ from requirements_db.reference_data import load_reference_data
 from tests.logged_drives import log_csv
 from tests.members import join
 from tradestudy.jobs import claims
-from tradestudy.models import Architecture, CalibrationJob, DriveLog, Sweep, ValidationRun
+from tradestudy.models import Architecture, CalibrationJob, DriveLog, Study, Sweep, ValidationRun
 
 pytestmark = pytest.mark.django_db
 
@@ -257,3 +257,41 @@ def test_the_requirements_dashboard_exports_and_imports(member):
     )
     assert response.status_code == 400
     assert errors(response, "import_form")["file"]
+
+
+def test_the_sweep_form_refuses_a_mass_below_zero_at_the_parameter(member, arch2):
+    before = Sweep.objects.count()
+    response = member.post(
+        "/sweeps/new/",
+        {
+            "name": "Negative mass",
+            "architecture": arch2.pk,
+            "parameter_1": "body.mass_kg",
+            "start_1": "-500",
+            "stop_1": "2500",
+            "num_1": "4",
+            "tests": ["ivm60"],
+            "sense_1": "min",
+            "sense_2": "max",
+        },
+    )
+    assert response.status_code == 400
+    found = errors(response)
+    assert "body.mass_kg = -500" in found["parameter_1"][0], found
+    assert Sweep.objects.count() == before
+
+
+def test_the_study_form_refuses_go_on_a_performance_test(member, arch2):
+    before = Study.objects.count()
+    response = member.post(
+        "/studies/new/",
+        {
+            "name": "GO launch",
+            "architectures": [arch2.pk],
+            "tests": ["ivm60"],
+            "strategies": ["GO"],
+        },
+    )
+    assert response.status_code == 400
+    assert "applies to energy cycles only" in errors(response)["strategies"][0]
+    assert Study.objects.count() == before

@@ -5,6 +5,7 @@ from __future__ import annotations
 from django import forms
 
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
+from simcore.procedures import refusal
 from tradestudy.architectures.forms import REGEN_CHOICES
 from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
 from tradestudy.models import Architecture, Study
@@ -50,6 +51,13 @@ class StudyForm(ProjectChoiceMixin, forms.ModelForm):
         if project is not None:
             self.instance.project = project
             self.same_project_errors(project, {"architectures": architectures})
+        # as the API: the non-causal optimum (GO) plans a whole cycle, not a launch
+        for strategy in cleaned.get("strategies") or []:
+            for test in cleaned.get("tests") or []:
+                problem = refusal(strategy, test)
+                if problem:
+                    self.add_error("strategies", problem)
+                    break
         self.instance.tests = list(cleaned.get("tests") or [])
         self.instance.strategies = list(cleaned.get("strategies") or [])
         order = [value for value, _ in REGEN_CHOICES]

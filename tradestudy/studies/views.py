@@ -48,7 +48,8 @@ def study_new(request):
         form = StudyForm(
             initial={"architectures": request.GET.getlist("architectures")}, user=request.user
         )
-    return render(request, "tradestudy/study_form.html", {"form": form})
+    status = 400 if request.method == "POST" else 200
+    return render(request, "tradestudy/study_form.html", {"form": form}, status=status)
 
 
 @login_required

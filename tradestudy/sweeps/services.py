@@ -23,7 +23,9 @@ from django.utils import timezone
 import simcore
 from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
+from simcore.errors import SpecError
 from simcore.parameters import SWEEP_PARAMETERS, resolve
+from simcore.spec import parse_spec
 from simcore.sweep import SENSES, SweepAxis, expand, load_sweep, pareto_front, sweep_axis
 from tradestudy.choices import RunStatus, test_names
 from tradestudy.jobs import claims, transport
@@ -111,6 +113,7 @@ def define_sweep(
         points = expand(document, axes)
     except simcore.SimcoreInputError as exc:
         raise ValidationError({"parameters": str(exc)}) from None
+    check_corners(document, axes)
     if not isinstance(tests, list) or not tests or any(t not in test_names() for t in tests):
         raise ValidationError({"tests": f"must be a list of {', '.join(test_names())}"})
     tests = list(dict.fromkeys(tests))
@@ -137,6 +140,20 @@ def define_sweep(
     sweep.full_clean(exclude=["architecture", "created_by"])
     sweep.save()
     return sweep
+
+
+def check_corners(document: dict, axes: list) -> None:
+    """Refuse a sweep whose extreme points are not valid specs (a mass of -500 kg), naming the
+    value, before any run is queued. The schema's bounds are on one value each, so the corners
+    of the grid (each axis at its lowest and highest value) are the points to check."""
+    extremes = [sorted({min(a.values), max(a.values)}) for a in axes]
+    corners = [SweepAxis(a.path, tuple(values)) for a, values in zip(axes, extremes, strict=True)]
+    for point in expand(document, corners):
+        try:
+            parse_spec(point.document)
+        except SpecError as exc:
+            at = ", ".join(f"{path} = {value:g}" for path, value in point.values.items())
+            raise ValidationError({"parameters": f"the point {at}: {exc}"}) from None
 
 
 def _resolved(document: dict, axes: list) -> list:
