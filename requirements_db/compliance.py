@@ -25,7 +25,8 @@ from requirements_db.choices import VALIDATION_METRICS, Comparator, Verdict
 from requirements_db.models import Requirement, TestCase
 from requirements_db.verification import meets
 from simcore import procedures
-from tradestudy.figures import FigureValue, _figure_definition, figures_of
+from tradestudy.figures import FigureValue, figures_of
+from tradestudy.formatting import figure_definition
 from tradestudy.models import Architecture, Run
 
 PASSED, FAILED, STALE, NOT_RUN = "passed", "failed", "stale", "not_run"
@@ -273,7 +274,7 @@ def compliance(test_cases: Iterable[TestCase], architectures: Iterable[Architect
     entries = figures_of(architectures)
     rows = []
     for test_case in judged:
-        definition = _figure_definition(test_case.test, test_case.metric)
+        definition = figure_definition(test_case.test, test_case.metric)
         unit = test_case.unit or definition.unit
         cells = tuple(
             Cell(

@@ -42,8 +42,26 @@ def test_names() -> tuple[str, ...]:
 
 def strategy_label(name: str) -> str:
     """``PO: Penalised optimal`` for a strategy name; the name itself when it is unknown."""
-    entry = STRATEGIES.get(name)
-    return f"{name}: {entry.label}" if entry else name
+    entry = STRATEGIES.get((name or "").upper())
+    return f"{entry.name}: {entry.label}" if entry else name
+
+
+def strategy_description(name: str) -> str:
+    """What a strategy does, in a sentence (its registry entry's ``description``); "" when
+    the name is unknown."""
+    entry = STRATEGIES.get((name or "").upper())
+    return entry.description if entry else ""
+
+
+def strategy_legend(names) -> list[dict[str, str]]:
+    """The strategies among ``names`` (in the registry's order), each with its code, label
+    and description: the legend of a page that shows their codes."""
+    wanted = {(name or "").upper() for name in names}
+    return [
+        {"name": s.name, "label": s.label, "description": s.description}
+        for s in STRATEGIES.entries()
+        if s.name in wanted
+    ]
 
 
 def validate_run_test(value: str) -> None:

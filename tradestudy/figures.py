@@ -28,6 +28,7 @@ import simcore
 from simcore import procedures
 from simcore.spec import SCHEMA
 from tradestudy.choices import CYCLE_TEST, RunStatus
+from tradestudy.formatting import exact, figure_definition, number, quantity
 from tradestudy.models import Architecture, Run
 
 # Keys of a spec (at any depth) that label it without changing what it simulates.
@@ -61,8 +62,9 @@ def leaves(value: Any, path: str = "") -> Iterator[tuple[str, Any]]:
 def _text(value: Any) -> str:
     if value is _ABSENT:
         return "unset"
-    if isinstance(value, float):
-        return f"{value:g}"
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        # every digit given, ungrouped: "body.mass_kg 2681 -> 2900", "... 3.9 × 10⁻⁷ -> ..."
+        return exact(value, grouping=False)
     if isinstance(value, list) and len(value) > 4:
         return f"[{len(value)} values]"
     return str(value)
@@ -168,14 +170,12 @@ class FigureValue:
     @property
     def text(self) -> str:
         """The value with its decimals and unit (an em dash when there is none)."""
-        return self.figure.format(self.value)
+        return quantity(self.value, self.figure.unit, self.figure.decimals)
 
     @property
     def number(self) -> str:
         """The value with its decimals, without the unit."""
-        if self.value is None:
-            return "\u2014"
-        return f"{self.value:,.{self.figure.decimals}f}"
+        return number(self.value, self.figure.decimals)
 
     def cell(self) -> dict[str, Any]:
         """What a page's table cell shows of the figure."""
@@ -296,7 +296,7 @@ class ArchitectureFigures:
         regen: bool | None = None,
         cycle: int | None = None,
     ) -> FigureValue:
-        definition = _figure_definition(test, key)
+        definition = figure_definition(test, key)
         standing = self.standing(test, strategy, regen, cycle, key=key)
         value = None
         if standing.run is not None:
@@ -312,12 +312,6 @@ class ArchitectureFigures:
             for proc, fig in procedures.all_figures()
             if fig.headline or not headline
         ]
-
-
-def _figure_definition(test: str, key: str) -> procedures.Figure:
-    proc = procedures.PROCEDURES.get(test)
-    found = proc.figure(key) if proc is not None else None
-    return found or procedures.figure_of(key) or procedures.Figure(key, key, "", 3)
 
 
 def eligible_runs(architectures: Iterable[Architecture]):

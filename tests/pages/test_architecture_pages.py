@@ -35,7 +35,7 @@ def test_it_lists_every_architecture_with_its_own_figures(signed_in, no_dispatch
     for architecture in Architecture.objects.all():
         assert f'href="/architectures/{architecture.pk}/"' in html
     row = re.search(rf'<tr data-architecture="{lyriq.pk}">(.*?)</tr>', html, re.S).group(1)
-    assert f"{run.results['ivm60_s']:.2f}" in row and "RWD" in row and "2681" in row
+    assert f"{run.results['ivm60_s']:.2f}" in row and "RWD" in row and "2,681" in row
 
 
 def test_the_detail_page_marks_a_figure_of_an_older_spec_stale(signed_in, no_dispatch):
@@ -46,7 +46,7 @@ def test_the_detail_page_marks_a_figure_of_an_older_spec_stale(signed_in, no_dis
     assert value in cell_text(html, "ivm60.ivm60_s") and "stale" not in cell_text(
         html, "ivm60.ivm60_s"
     )
-    assert "Mass (kg)" in html and "2681" in html  # the spec, readable
+    assert "Mass (kg)" in html and "2,681" in html  # the spec, readable
     assert f'href="/architectures/{lyriq.pk}/edit/"' in html
     lyriq.controller = {**(lyriq.controller or {}), "pedal_exponent": 1.7}
     lyriq.save()

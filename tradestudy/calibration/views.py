@@ -8,14 +8,27 @@ from django.contrib.auth.decorators import login_required
 from django.core.exceptions import ValidationError
 from django.db import transaction
 from django.shortcuts import get_object_or_404, redirect, render
+from django.template.defaultfilters import pluralize
 from django.urls import reverse
 
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere
+from simcore.logdata import LOG_SIGNALS
 from tradestudy.calibration import services as calibration_services
 from tradestudy.calibration.forms import CalibrationForm, MeasuredTargetFormSet
+from tradestudy.choices import strategy_label
+from tradestudy.formatting import (
+    exact,
+    figure_definition,
+    figure_heading,
+    fit_ending,
+    number,
+    quantity,
+    spec_path_label,
+)
 from tradestudy.models import CalibrationJob
 from tradestudy.validation import services as validation_services
+from tradestudy.validation.views import SIGNAL_TITLES, signal_unit
 
 TARGET_INDEX = re.compile(r"^targets\[(\d+)\]")
 
@@ -89,6 +102,55 @@ def calibration_new(request):
     )
 
 
+def fit_summary(results: dict) -> str:
+    """How the fit went, in words: its cost before and after, its size, how it ended."""
+    if not results:
+        return ""
+    ending = fit_ending(results.get("message", ""), results.get("success"))
+    residuals, simulations = results.get("n_residuals"), results.get("n_simulations")
+    return (
+        f"Cost {number(results.get('cost_before'))} before, {number(results.get('cost_after'))} "
+        f"after ({residuals} residual{pluralize(residuals)}, {simulations} "
+        f"simulation{pluralize(simulations)}); {ending}."
+    )
+
+
+def target_row(target: dict) -> dict:
+    """One target of the fit: what it is, and its fit before and after, each value with its
+    figure's decimals and unit (a logged drive: each signal's rms error)."""
+    before = number(target.get("rms_normalised_before"))
+    after = number(target.get("rms_normalised_after"))
+    if "log" in target:
+        signals = [
+            f"{SIGNAL_TITLES.get(name, name)}: rms error {number(fit.get('rms_error_before'))} → "
+            f"{quantity(fit.get('rms_error_after'), signal_unit(LOG_SIGNALS.get(name, '')))}"
+            for name, fit in (target.get("signals") or {}).items()
+        ]
+        label = f"Logged drive {target['log']}"
+        return {"label": label, "before": before, "after": after, "signals": signals}
+    if "parameter" in target:
+        label = f"Prior on {spec_path_label(target['parameter'])}"
+        decimals, unit = None, ""
+    else:
+        definition = figure_definition(target.get("test", ""), target.get("metric", ""))
+        label = figure_heading(target.get("test", ""), target.get("metric", ""))
+        decimals, unit = definition.decimals, definition.unit
+        if target.get("strategy"):
+            label += f", {strategy_label(target['strategy'])}"
+        if target.get("regen") is not None:
+            label += f", regen {'on' if target['regen'] else 'off'}"
+        if target.get("relative_to"):
+            label += f", saving over {target['relative_to']}"
+            decimals, unit = 1, "%"
+    measured = quantity(target.get("value"), unit, decimals)
+    if target.get("sigma"):
+        measured += f" (± {number(target['sigma'], decimals)})"
+    simulated_before = number(target.get("simulated_before"), decimals)
+    simulated_after = quantity(target.get("simulated_after"), unit, decimals)
+    detail = f"measured {measured}; simulated {simulated_before} → {simulated_after}"
+    return {"label": label, "before": before, "after": after, "detail": detail}
+
+
 @login_required
 def calibration_detail(request, pk):
     jobs_ = CalibrationJob.objects.select_related(
@@ -99,16 +161,17 @@ def calibration_detail(request, pk):
     parameters = results.get("parameters") or []
     fitted = [
         {
-            "path": p,
-            "initial": results["initial"].get(p),
-            "fitted": results["fitted"].get(p),
-            "sigma": results["sigma"].get(p),
-            "at_bound": results["at_bound"].get(p),
+            "label": spec_path_label(p),
+            "initial": exact((results.get("initial") or {}).get(p)),
+            "fitted": number((results.get("fitted") or {}).get(p)),
+            "sigma": number((results.get("sigma") or {}).get(p)),
+            "at_bound": (results.get("at_bound") or {}).get(p),
         }
         for p in parameters
     ]
     correlation = [
-        (p, row) for p, row in zip(parameters, results.get("correlation") or [], strict=False)
+        (spec_path_label(p), [number(v, 3) for v in row])
+        for p, row in zip(parameters, results.get("correlation") or [], strict=False)
     ]
     compare_url = ""
     if job.calibrated_architecture_id:
@@ -123,9 +186,10 @@ def calibration_detail(request, pk):
             "job": job,
             "results": results,
             "fitted": fitted,
-            "parameters": parameters,
+            "parameters": [spec_path_label(p) for p in parameters],
             "correlation": correlation,
-            "targets": results.get("targets") or [],
+            "targets": [target_row(t) for t in results.get("targets") or []],
+            "fit": fit_summary(results),
             "compare_url": compare_url,
             "api_url": reverse("api:calibration-detail", args=[job.pk]),
         },

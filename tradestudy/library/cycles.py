@@ -3,11 +3,13 @@ simcore cycle."""
 
 from __future__ import annotations
 
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 from evstudy.sync import sync_row
-from simcore.cycles import BUILTIN_CYCLES, Cycle, load_cycle_csv
+from simcore.cycles import BUILTIN_CYCLES, Cycle, builtin_cycle, load_cycle_csv
+from simcore.procedures import PROCEDURES
 from tradestudy.choices import CycleSource
 from tradestudy.models import (
     DriveCycle,
@@ -40,3 +42,26 @@ def load_builtin_cycle(path: str | Path) -> tuple[DriveCycle, bool, bool]:
     values["source"] = CycleSource.BUILTIN
     values["description"] = f"shipped with the project ({path.name})"
     return sync_row(DriveCycle, {"name": name}, values)
+
+
+@cache
+def _shipped_values(name: str) -> dict[str, Any]:
+    return cycle_values(builtin_cycle(name))
+
+
+def shipped_test(cycle: DriveCycle) -> str | None:
+    """The shipped test that simulates this library cycle's trace (``udds`` for the library's
+    UDDS), or None: a built-in row of the shared library whose samples are still the shipped
+    file's, so that a run of the test is a run on this cycle."""
+    name = cycle.name
+    if cycle.source != CycleSource.BUILTIN or cycle.project_id is not None:
+        return None
+    if name not in BUILTIN_CYCLES or name not in PROCEDURES:
+        return None
+    shipped = _shipped_values(name)
+    same = (
+        list(cycle.time_s) == shipped["time_s"]
+        and list(cycle.speed_mps) == shipped["speed_mps"]
+        and (cycle.grade or None) == shipped["grade"]
+    )
+    return name if same else None

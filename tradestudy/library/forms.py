@@ -5,7 +5,6 @@ battery."""
 from __future__ import annotations
 
 import json
-import re
 from functools import cache
 from typing import Any
 
@@ -19,11 +18,12 @@ from evstudy.uploads import form_text
 from simcore.cycles import parse_cycle_csv
 from simcore.errors import CycleError, SpecError
 from simcore.spec import SCHEMA, parse_spec
+from tradestudy.formatting import input_number, spec_label
 from tradestudy.forms import (
     REGEN_OR_SPEC,
-    STRATEGY_OR_SPEC,
     ArchitectureJobForm,
     regen_value,
+    strategy_field,
 )
 from tradestudy.library.cycles import cycle_values
 from tradestudy.models import Architecture, DriveCycle
@@ -89,7 +89,7 @@ class CycleRunForm(ArchitectureJobForm):
     architecture = forms.ModelChoiceField(
         queryset=Architecture.objects.order_by("name").select_related("project")
     )
-    strategy = forms.ChoiceField(choices=STRATEGY_OR_SPEC, required=False)
+    strategy = strategy_field()
     regen = forms.ChoiceField(choices=REGEN_OR_SPEC, required=False, label="Regen")
 
     def __init__(self, *args, user, cycle: DriveCycle, **kwargs):
@@ -116,45 +116,6 @@ class CycleRunForm(ArchitectureJobForm):
 # model's validation (its columns' bounds, then simcore's parse_spec) reports on the field at
 # fault; a spec key without a column of its own is kept in ``extra``.
 
-# The unit that ends a key (longest first): peak_power_kw -> kW.
-UNIT_SUFFIXES = (
-    ("_kg_m2", "kg·m²"),
-    ("_kwh", "kWh"),
-    ("_kw", "kW"),
-    ("_nm", "N·m"),
-    ("_rpm", "rpm"),
-    ("_ohm", "Ω"),
-    ("_m2", "m²"),
-    ("_kg", "kg"),
-    ("_m", "m"),
-    ("_v", "V"),
-    ("_a", "A"),
-    ("_w", "W"),
-)
-_WORDS = {"cg": "CG", "soc": "SoC", "ocv": "OCV", "torque_speed": "torque-speed"}
-
-
-def _split_unit(key: str) -> tuple[str, str]:
-    for suffix, unit in UNIT_SUFFIXES:
-        if key.endswith(suffix):
-            return key[: -len(suffix)], unit
-    return key, ""
-
-
-def unit_of(key: str) -> str:
-    """The unit a key's name carries ("" for a ratio, a share or a text)."""
-    return _split_unit(key)[1]
-
-
-def label_of(key: str) -> str:
-    """A key as a label, with its unit: ``peak_power_kw`` -> "Peak power (kW)"."""
-    base, unit = _split_unit(key)
-    for word, shown in _WORDS.items():
-        base = re.sub(rf"(^|_){word}(_|$)", rf"\g<1>{shown}\g<2>", base)
-    text = base.replace("_", " ")
-    text = text[0].upper() + text[1:]
-    return f"{text} ({unit})" if unit else text
-
 
 def json_text(value: Any) -> str:
     """JSON for a text area: an object one key a line, each value on one line."""
@@ -173,8 +134,8 @@ class SpecNumberInput(forms.NumberInput):
         super().__init__({"step": "any", **(attrs or {})})
 
     def format_value(self, value):
-        if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
-            return str(int(value))
+        if isinstance(value, float):
+            return input_number(value)
         return super().format_value(value)
 
 
@@ -259,7 +220,7 @@ def _object_widget(f) -> forms.Textarea:
 def _extra_key_field(section: str, key: str) -> forms.Field:
     """A form field for a schema key kept in ``extra``, from its kind in the schema."""
     f = SCHEMA[SECTIONS[section]].children[key]
-    kwargs = {"required": False, "label": label_of(key), "help_text": spec_help(section, key)}
+    kwargs = {"required": False, "label": spec_label(key), "help_text": spec_help(section, key)}
     if f.kind == "number":
         return forms.FloatField(widget=SpecNumberInput(), **kwargs)
     if f.kind == "string" and f.choices:
@@ -381,7 +342,7 @@ def _part_field_texts(model: type[SpecFragmentModel]) -> tuple[dict, dict]:
     keys = set(model.spec_keys())
     for f in model._meta.fields:
         if f.name in keys:
-            labels[f.name] = label_of(f.name)
+            labels[f.name] = spec_label(f.name)
             help_texts[f.name] = spec_help(model.spec_section, f.name)
     labels["notes"] = "Notes"
     help_texts["notes"] = (

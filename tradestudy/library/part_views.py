@@ -30,8 +30,9 @@ from evstudy.web.roles import editor_somewhere, may_create, may_edit
 from simcore.spec import SCHEMA
 from simcore.units import RADPS_TO_RPM
 from tradestudy.figures import physics_of
+from tradestudy.formatting import exact, spec_key_parts, spec_label
 from tradestudy.library import charts
-from tradestudy.library.forms import extra_spec_keys, json_text, label_of, part_form, unit_of
+from tradestudy.library.forms import extra_spec_keys, json_text, part_form
 from tradestudy.models import Architecture, Battery, DriveUnit, Run, RunSeries, VehicleBody
 from tradestudy.spec_fields import SECTIONS, SpecFragmentModel, spec_help
 
@@ -72,7 +73,7 @@ class PartKind:
     def headers(self) -> list[dict]:
         """The list's columns: label (with the unit) and whether it holds numbers."""
         numeric = {f.name for f in self.model._meta.fields if f.get_internal_type() == "FloatField"}
-        return [{"label": label_of(key), "num": key in numeric} for key in self.columns]
+        return [{"label": spec_label(key), "num": key in numeric} for key in self.columns]
 
 
 KINDS = {
@@ -151,7 +152,7 @@ def part_notes(part: SpecFragmentModel) -> list[tuple[str, str]]:
     """The part's notes as (what it is about, note): a note per key, or one for the part."""
     notes = part.notes
     if isinstance(notes, dict):
-        return [(label_of(key), _format(value)) for key, value in notes.items()]
+        return [(spec_label(key), _format(value)) for key, value in notes.items()]
     return [("", str(notes))] if notes else []
 
 
@@ -160,7 +161,7 @@ def _format(value) -> str:
         return ""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return json_text(value) if isinstance(value, (dict, list)) else str(value)
-    return f"{value:.10g}"
+    return exact(value)
 
 
 def part_rows(part: SpecFragmentModel) -> list[dict]:
@@ -175,11 +176,11 @@ def part_rows(part: SpecFragmentModel) -> list[dict]:
     keys += extra_spec_keys(type(part))
     for key in keys:
         value = extra.pop(key, None) if key not in names else getattr(part, key)
-        unit = unit_of(key)
+        label, unit = spec_key_parts(key)
         rows.append(
             {
                 "key": key,
-                "label": label_of(key).removesuffix(f" ({unit})"),
+                "label": label,
                 "value": _format(value),
                 "unit": unit,
                 "object": isinstance(value, (dict, list)),
@@ -195,7 +196,7 @@ def part_rows(part: SpecFragmentModel) -> list[dict]:
                 "key": key,
                 "label": key,
                 "value": _format(value),
-                "unit": unit_of(key),
+                "unit": spec_key_parts(key)[1],
                 "object": isinstance(value, (dict, list)),
                 "number": isinstance(value, (int, float)) and not isinstance(value, bool),
                 "schema": "kept verbatim",

@@ -5,14 +5,20 @@ from __future__ import annotations
 
 from django.contrib.auth.decorators import login_required
 from django.db import transaction
+from django.db.models import Q
 from django.shortcuts import get_object_or_404, redirect, render
 from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
 from evstudy.web.roles import editor_somewhere, may_edit
+from simcore.procedures import ALL, PROCEDURES
 from simcore.units import MPS_TO_MPH
 from tradestudy.choices import CYCLE_TEST
+from tradestudy.comparison import ENERGY_KEY
+from tradestudy.figures import holds, part_results
+from tradestudy.formatting import figure_definition, number, test_label
 from tradestudy.jobs import runs as run_jobs
+from tradestudy.library.cycles import shipped_test
 from tradestudy.library.forms import CycleRunForm, CycleUploadForm
 from tradestudy.models import DriveCycle, Run
 
@@ -33,10 +39,44 @@ def cycle_list(request):
     return render(request, "tradestudy/cycle_list.html", context, status=status)
 
 
-def _cycle_page(request, cycle, form=None, status=200):
+RUNS_SHOWN = 50
+
+
+def cycle_runs(request, cycle: DriveCycle) -> tuple[list[dict], int, str | None]:
+    """The runs on ``cycle`` the user sees, newest first (at most RUNS_SHOWN), how many there
+    are, and the shipped test whose trace the cycle is: a run of that test (or of a test made
+    of it: the range, all tests) simulated this same trace, so it is a run on the cycle."""
+    test = shipped_test(cycle)
+    on_cycle = Q(cycle=cycle)
+    if test is not None:
+        holding = [t for t in (*PROCEDURES.names(), ALL) if holds(t, test)]
+        on_cycle |= Q(test__in=holding)
     runs = access.visible(
-        Run.objects.filter(cycle=cycle).select_related("architecture"), request.user
-    ).order_by("-created_at")[:50]
+        Run.objects.filter(on_cycle).select_related("architecture").defer("spec", "cycle_trace"),
+        request.user,
+    ).order_by("-created_at")
+    part = test or CYCLE_TEST
+    rows = []
+    for run in runs[:RUNS_SHOWN]:
+        results = part_results(run, CYCLE_TEST if run.test == CYCLE_TEST else part) or {}
+        rows.append(
+            {
+                "run": run,
+                "test": "this library cycle" if run.test == CYCLE_TEST else test_label(run.test),
+                "sweep_point": run.sweep_id is not None,
+                "energy": figure_number(part, ENERGY_KEY, results.get(ENERGY_KEY)),
+                "mpge": figure_number(part, "mpge", results.get("mpge")),
+            }
+        )
+    return rows, runs.count(), test
+
+
+def figure_number(test: str, key: str, value) -> str:
+    return number(value, figure_definition(test, key).decimals)
+
+
+def _cycle_page(request, cycle, form=None, status=200):
+    runs, run_count, test = cycle_runs(request, cycle)
     chart = {
         "id": "chart-cycle",
         "title": f"{cycle.name}: speed trace",
@@ -61,6 +101,8 @@ def _cycle_page(request, cycle, form=None, status=200):
         "cycle": cycle,
         "charts": [chart],
         "runs": runs,
+        "run_count": run_count,
+        "shipped_test": test,
         "form": form or CycleRunForm(user=request.user, cycle=cycle),
         "may_run": may_run,
     }

@@ -6,7 +6,9 @@ from django.contrib.auth.decorators import login_required
 from django.shortcuts import get_object_or_404, render
 
 from evstudy.projects import access
+from tradestudy.formatting import heading, number
 from tradestudy.models import RiskMatrix, RiskRating, TradeOffMatrix
+from tradestudy.risk import display
 from tradestudy.risk.services import risk_summary, trade_off_summary
 
 
@@ -67,12 +69,19 @@ def trade_off_detail(request, pk):
         rows.append(
             {
                 "criterion": criterion,
-                "cells": [(raw.get(a), normalised.get(a)) for a in summary.architectures],
+                "heading": heading(criterion.name, criterion.unit),
+                "source": display.source_text(criterion),
+                "weight": number(criterion.weight, display.WEIGHT_DECIMALS),
+                "cells": [
+                    (display.raw_text(criterion, raw.get(a)), display.score_text(normalised.get(a)))
+                    for a in summary.architectures
+                ],
             }
         )
     ranks = {r.architecture: r.rank for r in result.ranking} if result else {}
     totals = [
-        (a, result.totals.get(a) if result else None, ranks.get(a)) for a in summary.architectures
+        (a, display.score_text(result.totals.get(a) if result else None), ranks.get(a))
+        for a in summary.architectures
     ]
     return render(
         request,
@@ -83,6 +92,6 @@ def trade_off_detail(request, pk):
             "rows": rows,
             "totals": totals,
             "best": result.best if result else None,
-            "weight_sum": sum(c.weight for c in summary.criteria),
+            "weight_sum": number(sum(c.weight for c in summary.criteria), display.WEIGHT_DECIMALS),
         },
     )

@@ -16,6 +16,7 @@ from evstudy.web.roles import editor_somewhere, may_edit
 from simcore.logdata import LOG_SIGNALS
 from simcore.units import MPS_TO_MPH
 from tradestudy.choices import RunStatus
+from tradestudy.formatting import heading
 from tradestudy.models import RunSeries, ValidationRun
 from tradestudy.pages import MAX_CHART_POINTS, apply_errors, thin_out
 from tradestudy.validation import services as validation_services
@@ -29,6 +30,13 @@ SIGNAL_TITLES = {
     "battery_voltage_v": "Battery voltage",
     "soc": "State of charge",
 }
+# Units of the logged signals as the pages write them (simcore.logdata's "N m"; a fraction, as
+# the state of charge, has none).
+SIGNAL_UNITS = {"N m": "N·m", "-": ""}
+
+
+def signal_unit(unit: str) -> str:
+    return SIGNAL_UNITS.get(unit, unit)
 
 
 @login_required
@@ -135,7 +143,9 @@ def validation_charts(job: ValidationRun) -> list[dict]:
                 ],
                 "layout": {
                     "xaxis": {"title": {"text": "time (s)"}},
-                    "yaxis": {"title": {"text": f"{name} ({unit})"}},
+                    "yaxis": {
+                        "title": {"text": heading(SIGNAL_TITLES.get(name, name), signal_unit(unit))}
+                    },
                 },
             }
         )
@@ -154,7 +164,12 @@ def validation_page(request, job, *, status: int = 200, state: dict | None = Non
     finished = job.status == RunStatus.SUCCEEDED
     signals = job.figures.get("signals") or {}
     rows = [
-        {"name": name, "title": SIGNAL_TITLES.get(name, name), **figures}
+        {
+            "name": name,
+            "title": SIGNAL_TITLES.get(name, name),
+            **figures,
+            "unit": signal_unit(figures.get("unit") or LOG_SIGNALS.get(name, "")),
+        }
         for name, figures in signals.items()
     ]
     return render(
@@ -164,6 +179,7 @@ def validation_page(request, job, *, status: int = 200, state: dict | None = Non
             "job": job,
             "rows": rows,
             "figures": job.figures,
+            "logged_signals": [SIGNAL_TITLES.get(s, s) for s in job.log.signals],
             "charts": validation_charts(job) if finished else [],
             "api_url": reverse("api:validation-detail", args=[job.pk]),
             "sections": [section(request, job, state) for section in PAGE_SECTIONS],
