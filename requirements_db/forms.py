@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from django import forms
+from django.core.exceptions import ValidationError
 from django.utils import timezone
 
 from evstudy.projects import access
 from evstudy.projects.forms import ProjectChoiceMixin
 from evstudy.uploads import form_text
-from requirements_db import interchange
+from requirements_db import display, interchange
 from requirements_db.choices import (
     VALIDATION_METRICS,
     Category,
@@ -68,14 +69,14 @@ def run_label(run: Run, test_case: TestCase) -> str:
     test case judges with its unit, the date, and for a sweep point its index."""
     value = measured_value(test_case, run.results or {})
     figure = (
-        f"{test_case.metric} {value:.4g} {test_case.unit}".rstrip()
+        display.value_text(test_case.test, test_case.metric, value, test_case.unit)
         if value is not None
-        else f"no {test_case.metric}"
+        else f"no {display.figure(test_case.test, test_case.metric).label}"
     )
     finished = f"{timezone.localtime(run.finished_at):%Y-%m-%d %H:%M}" if run.finished_at else "-"
     parts = [
         run.architecture.name,
-        run.test_label,
+        display.run_test_label(run),
         run.strategy or "spec strategy",
         REGEN_LABELS[run.regen],
         figure,
@@ -112,8 +113,22 @@ class AttachRunForm(forms.Form):
             .order_by("-finished_at")
         )
         self.fields["run"].label_from_instance = lambda run: run_label(run, test_case)
-        judged = test_case.metric or "figure"
+        judged = (
+            display.figure(test_case.test, test_case.metric).label if test_case.metric else "figure"
+        )
         self.fields["run"].help_text = f"architecture / test / strategy / regen / {judged} / date"
+
+    def clean_run(self):
+        """A run that reports the figure the test case judges (what verify_with_run needs)."""
+        run = self.cleaned_data["run"]
+        case = self.test_case
+        if case.is_measurable and measured_value(case, run.results or {}) is None:
+            figure = display.figure(case.test, case.metric).label
+            raise ValidationError(
+                f"this {display.run_test_label(run)} run has no {figure}: choose a run of "
+                f"{display.test_label(case.test) or 'a test'} that reports it"
+            )
+        return run
 
 
 class RequirementImportForm(ProjectChoiceMixin, forms.Form):
@@ -158,7 +173,7 @@ class AttachValidationForm(forms.Form):
             metric__in=VALIDATION_METRICS, leg__project_id=project_id
         ).order_by("identifier")
         self.fields["test_case"].label_from_instance = lambda case: (
-            f"{case.identifier}: {case.criterion_text}"
+            f"{case.identifier}: {display.criterion_of(case)}"
         )
         self.fields["test_case"].help_text = "test cases judging a validation figure"
 

@@ -12,6 +12,7 @@ from django.views.decorators.http import require_POST
 
 from evstudy.projects import access
 from evstudy.web.roles import may_edit
+from requirements_db import display
 from requirements_db.forms import AttachValidationForm
 from requirements_db.history import acting_as
 from requirements_db.verification import verify_with_validation
@@ -63,8 +64,9 @@ def validation_attach(request, pk):
             report_verdict(
                 request,
                 verification,
-                f"{test_case.identifier}: {verification.verdict} on {job.architecture.name} "
-                f"({test_case.criterion_text}, measured {verification.measured_value:g})",
+                f"{test_case.identifier}: {verification.get_verdict_display().lower()} on "
+                f"{job.architecture.name} ({display.criterion_of(test_case)}, measured "
+                f"{display.measured(verification)})",
             )
             return redirect("tradestudy:validation-detail", job.pk)
     return validation_page(request, job, status=400, state={"attach_form": form})

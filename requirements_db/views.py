@@ -23,7 +23,7 @@ from evstudy.projects import access
 from evstudy.projects import services as project_services
 from evstudy.projects.models import Project
 from evstudy.web.roles import editor_somewhere, may_create, may_edit
-from requirements_db import interchange
+from requirements_db import display, interchange
 from requirements_db.choices import Verdict, VerificationStatus
 from requirements_db.forms import (
     AttachRunForm,
@@ -73,7 +73,9 @@ def _designs(request, projects, bound_form=None) -> list[dict]:
 @login_required
 def dashboard(request, import_form=None, design_form=None):
     form = RequirementFilterForm(request.GET or None, user=request.user)
-    data = form.cleaned_data if form.is_valid() else {}
+    # a filter the API would refuse (an unknown status, another's project) is named on its field
+    refused_filter = form.is_bound and not form.is_valid()
+    data = {} if refused_filter or not form.is_bound else form.cleaned_data
     project = data.get("project")
     statuses = design_of_record_statuses(_requirements(request, project))
     shown_projects = (
@@ -123,7 +125,7 @@ def dashboard(request, import_form=None, design_form=None):
             "design_back": reverse("requirements_db:dashboard")
             + (f"?project={project.pk}" if project is not None else ""),
         },
-        status=400 if import_form is not None or design_form is not None else 200,
+        status=400 if refused_filter or import_form is not None or design_form is not None else 200,
     )
 
 
@@ -319,7 +321,6 @@ def attach_run(request, pk, requirement_pk):
             for field, errors in exc.message_dict.items():
                 form.add_error("run" if field not in form.fields else field, errors)
         else:
-            measured = f"measured {verification.measured_value:g}"
             design = requirement.project.design_of_record
             elsewhere = (
                 f"; the status shown is the design of record's, {design.name}"
@@ -329,9 +330,9 @@ def attach_run(request, pk, requirement_pk):
             report_verdict(
                 request,
                 verification,
-                f"{test_case.identifier}: {verification.verdict} on "
-                f"{verification.architecture.name} ({verification.criterion_text}, {measured})"
-                f"{elsewhere}",
+                f"{test_case.identifier}: {verification.get_verdict_display()} on "
+                f"{verification.architecture.name} ({display.criterion_of(verification)}, "
+                f"measured {display.measured(verification)}){elsewhere}",
             )
             return redirect("requirements_db:requirement-detail", requirement.pk)
     return _detail(request, requirement, bound_form=form)
@@ -350,7 +351,8 @@ def run_scenario(request, pk):
         report_verdict(
             request,
             verification,
-            f"{test_case.identifier}: scenario {test_case.scenario} {verification.verdict}",
+            f"{test_case.identifier}: {verification.get_verdict_display()} "
+            f"(scenario {test_case.scenario})",
         )
     return _back(request, "requirements_db:dashboard")
 

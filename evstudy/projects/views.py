@@ -32,9 +32,13 @@ def project_list(request):
     form = ProjectForm(request.POST or None)
     if request.method == "POST" and form.is_valid():
         data = form.cleaned_data
-        project = services.create_project(request.user, data["name"], data["description"])
-        messages.success(request, f"project {project.name} created; you are its owner")
-        return redirect("projects:project-detail", project.pk)
+        try:
+            project = services.create_project(request.user, data["name"], data["description"])
+        except ValidationError as exc:  # the same name taken since the form checked it
+            form.add_error(None, exc)
+        else:
+            messages.success(request, f"project {project.name} created; you are its owner")
+            return redirect("projects:project-detail", project.pk)
     return render(
         request,
         "projects/project_list.html",

@@ -49,7 +49,7 @@ def test_it_shows_the_chosen_architectures_cells_with_margins_and_run_links(clie
     response = client.get(f"/requirements/compliance/?architectures={arch1.pk},{arch2.pk}")
     assert [c["architecture"] for c in response.context["columns"]] == [arch1, arch2]
     html = response.content.decode()
-    assert 'data-test-case="TC-PERF-001"' in html and "IVM to 60 mph &lt;= 6.5 s" in html
+    assert 'data-test-case="TC-PERF-001"' in html and "IVM to 60 mph ≤ 6.50 s" in html
     assert f'href="/runs/{run1.pk}/"' in html and f'href="/runs/{run2.pk}/"' in html
     (row,) = [r for r in response.context["matrix"].rows if r.test_case.identifier == "TC-PERF-001"]
     one, two = row.cells
@@ -105,7 +105,7 @@ def test_in_a_browser_psc_perf_001_passes_on_architecture_1_and_fails_on_archite
     assert " s" in one.locator("a.value").inner_text()
     assert one.locator(".margin").inner_text().startswith("+")
     assert two.locator(".margin").inner_text().startswith("-")
-    assert "6.5 s" in row.locator("th").inner_text()
+    assert "6.50 s" in row.locator("th").inner_text()
     stale = page.locator(f'tr[data-test-case="TC-PERF-003"] td[data-architecture="{arch1.pk}"]')
     assert stale.get_attribute("data-status") == "stale"
     assert "controller.regen" in stale.get_attribute("title")

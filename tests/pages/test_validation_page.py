@@ -87,7 +87,7 @@ def test_it_validates_a_logged_drive_and_verifies_a_requirement(page):
 
     page.goto(f"{page.base}/requirements/?q=PSC-VAL-901")
     status = page.inner_text("tr[data-identifier=PSC-VAL-901] .req-status")
-    assert status == "verified"
+    assert status == "Verified"
     shoot(page, "validation-requirement-verified")
 
     page.goto(f"{page.base}/validations/")

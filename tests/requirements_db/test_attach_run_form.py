@@ -58,9 +58,9 @@ def test_it_labels_each_run_with_what_tells_it_apart(plan, arch1):
     when = f"{timezone.localtime(FINISHED):%Y-%m-%d %H:%M}"
     assert sorted(labels(AttachRunForm(case))) == sorted(
         [
-            f"Arch 1 / ivm60 / TA / regen on / ivm60_s 6.123 s / {when}",
-            f"Arch 2 / ivm60 / spec strategy / regen off / ivm60_s 7.5 s / {when}",
-            f"Arch 2 / all / spec strategy / spec regen / no ivm60_s / {when}",
+            f"Arch 1 / IVM to 60 mph / TA / regen on / 6.12 s / {when}",
+            f"Arch 2 / IVM to 60 mph / spec strategy / regen off / 7.50 s / {when}",
+            f"Arch 2 / All tests / spec strategy / spec regen / no IVM to 60 mph / {when}",
         ]
     )
 

@@ -46,10 +46,10 @@ def test_it_shows_the_status_of_the_design_of_record(judged, client):
     requirement, arch1 = judged
     services.choose_design_of_record(requirement.project, arch1)
     shown = pages(client, requirement)
-    assert '<span class="badge verified req-status">verified</span>' in shown["dashboard"]
-    assert '<td><span class="badge verified">verified</span></td>' in shown["matrix"]
-    assert '<td class="verified">✓</td>' in shown["matrix"]
-    assert 'id="requirement-status">verified</span>' in shown["detail"]
+    assert '<span class="badge verified req-status">Verified</span>' in shown["dashboard"]
+    assert '<td><span class="badge verified">Verified</span></td>' in shown["matrix"]
+    assert '<td class="verified" title="Verified">✓</td>' in shown["matrix"]
+    assert 'id="requirement-status">Verified</span>' in shown["detail"]
     for html in (shown["dashboard"], shown["matrix"]):
         assert 'Design of record: <strong class="design-name">Arch 1</strong>' in html
     assert "Status of the design of record, <strong>Arch 1</strong>" in shown["detail"]
@@ -59,9 +59,9 @@ def test_it_shows_the_status_of_the_design_of_record(judged, client):
 def test_it_falls_back_to_the_newest_evidence_without_a_design_of_record(judged, client):
     requirement, _ = judged
     shown = pages(client, requirement)
-    assert '<span class="badge failed req-status">failed</span>' in shown["dashboard"]
-    assert '<td class="failed">✗</td>' in shown["matrix"]
-    assert 'id="requirement-status">failed</span>' in shown["detail"]
+    assert '<span class="badge failed req-status">Failed</span>' in shown["dashboard"]
+    assert '<td class="failed" title="Failed">✗</td>' in shown["matrix"]
+    assert 'id="requirement-status">Failed</span>' in shown["detail"]
     for html in (shown["dashboard"], shown["matrix"]):
         assert "no design of record: statuses follow the newest evidence" in html
     assert "No design of record: the status follows the newest evidence" in shown["detail"]

@@ -39,7 +39,7 @@ def test_it_reports_an_attached_runs_verdict_at_its_level(client, ivm60_s, level
     )
     assert response.status_code == 302
     [(tag, text)] = banners(response)
-    verdict = "passed" if level == "success" else "failed"
+    verdict = "Passed" if level == "success" else "Failed"
     assert (tag, text.split(" (")[0]) == (level, f"TC-PERF-001: {verdict} on Arch 1")
 
 
