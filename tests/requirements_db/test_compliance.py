@@ -162,7 +162,8 @@ def test_it_leaves_out_scenario_and_validation_test_cases_and_counts_them(refere
     assert "TC-VAL-X" not in identifiers
     assert not any(r.test_case.scenario for r in matrix.rows)
     assert matrix.left_out.scenario == scenario_cases > 0
-    assert matrix.left_out.validation == 1
+    # TC-VAL-X and the shipped model-correlation case, TC-CAL-001
+    assert matrix.left_out.validation == 2
     assert identifiers == {
         "TC-PERF-001",
         "TC-PERF-002",
