@@ -18,11 +18,14 @@ from django.urls import reverse
 from simcore import procedures
 from simcore.optimal import build_uo_table, envelope_limits
 from simcore.procedures import PROCEDURES
+from simcore.procedures.base import LAUNCH_S
 from simcore.spec import parse_spec
 from simcore.strategies import causal_strategies
-from simcore.units import MPH_TO_MPS, RPM_TO_RADPS
+from simcore.units import MPH_TO_MPS, MPS_TO_MPH, RPM_TO_RADPS
 from simcore.vehicle import Vehicle
+from tradestudy.choices import strategy_legend
 from tradestudy.figures import ArchitectureFigures, figures_of
+from tradestudy.formatting import DASH, exact, signed, test_label
 from tradestudy.models import Architecture, Run
 
 # Every shipped test and its headline figures, from simcore's registry (simcore.procedures).
@@ -51,12 +54,14 @@ def missing_combinations(
     table: list[ArchitectureFigures],
 ) -> list[tuple[Architecture, str, str, bool | None]]:
     """The runs the comparison lacks, a stale run counting as lacking: every test with the
-    spec's own settings, and the strategy table's cycles for every strategy with regen on and
-    off."""
+    spec's own settings (but a test the spec's strategy cannot run: GO on a performance test),
+    and the strategy table's cycles for every strategy with regen on and off."""
     missing = []
     for entry in table:
         arch = entry.architecture
         for test in ALL_TESTS:
+            if procedures.refusal(entry.strategy, test):
+                continue
             if not entry.standing(test).current:
                 missing.append((arch, test, "", None))
         for cycle in STRATEGY_CYCLES:
@@ -72,13 +77,14 @@ def spec_rows(architectures: list[Architecture]) -> list[tuple[str, list[str]]]:
 
     def unit_text(unit) -> str:
         if unit is None:
-            return "-"
-        torque = f", {unit.peak_torque_nm:g} N·m" if unit.peak_torque_nm else ""
-        ratio = f", ratio {unit.gear_ratio:g}" if unit.gear_ratio else ""
-        return f"{unit.name or 'generic'}: {unit.peak_power_kw:g} kW{torque}{ratio}"
+            return DASH
+        torque = f", {exact(unit.peak_torque_nm)} N·m" if unit.peak_torque_nm else ""
+        ratio = f", ratio {exact(unit.gear_ratio)}" if unit.gear_ratio else ""
+        return f"{unit.name or 'generic'}: {exact(unit.peak_power_kw)} kW{torque}{ratio}"
 
     def number(value, unit="") -> str:
-        return "-" if value is None else f"{value:g}{unit}"
+        # a spec's value as it was given, with its unit
+        return DASH if value is None else f"{exact(value)}{unit}"
 
     rows = [
         ("Layout", [a.layout for a in architectures]),
@@ -119,7 +125,7 @@ def _deltas(cells: list[dict], baseline: int, decimals: int) -> None:
     for index, c in enumerate(cells):
         if base is None or not c["current"] or c["value"] is None or index == baseline:
             continue
-        c["delta"] = f"{c['value'] - base:+,.{decimals}f}"
+        c["delta"] = signed(c["value"] - base, decimals)
 
 
 def figure_rows(table: list[ArchitectureFigures], baseline: int = 0) -> list[dict]:
@@ -189,111 +195,193 @@ def series_url(run: Run, part: str, names: str = SERIES_NAMES) -> str:
     return f"{reverse('api:run-series', args=[run.pk])}?part={part}&names={names}"
 
 
+# Every chart of the comparison gives an architecture the same colour (plotly's first five) and
+# an axle the same colour and dash.
+ARCHITECTURE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd")
+AXLE_COLOURS = {"front": "#1b5fa6", "rear": "#e8590c"}
+AXLE_DASH = {"front": "solid", "rear": "dash"}
+REFERENCE_LINE = {"dash": "dot", "color": "#222", "width": 1.5}
+
+# Where each performance procedure of simcore.procedures steps its pedal (or brake) in
+# simulation time, and what its chart's time axis counts: the chart starts LEAD_IN_S before the
+# step instead of at the standstill or cruise the procedure settles in first.
+PERFORMANCE_STEPS = {
+    "ivm60": (LAUNCH_S, "time from launch (s)"),
+    "0-100": (LAUNCH_S, "time from launch (s)"),
+    "50-70": (80.0, "time from the pedal step (s)"),
+    "braking": (40.0, "time from brake application (s)"),
+}
+LEAD_IN_S = 2.0
+SPEED_AXIS = {"title": {"text": "speed (mph)"}}
+TIME_AXIS = {"title": {"text": "time (s)"}}
+# A cycle's speed chart: the speed over the reference, and beneath it their difference.
+SPEED_PANELS = [
+    {"title": "speed", "weight": 2, "yaxis": SPEED_AXIS},
+    {"title": "speed error: vehicle minus reference", "yaxis": {"title": {"text": "error (mph)"}}},
+]
+
+
+def _colour(index: int) -> str:
+    return ARCHITECTURE_COLOURS[index % len(ARCHITECTURE_COLOURS)]
+
+
+def _name_once(traces: list[dict]) -> None:
+    """One legend entry per legend group: the group's first trace names it for every panel."""
+    named = set()
+    for trace in traces:
+        trace["showlegend"] = trace["legendgroup"] not in named
+        named.add(trace["legendgroup"])
+
+
+def _reference(name: str) -> dict:
+    return {"y": "reference_mps", "name": name, "scale": MPS_TO_MPH, "line": REFERENCE_LINE}
+
+
+def _speed_error(name: str, colour: str, group: str) -> dict:
+    """The vehicle's speed minus the reference's, in the error panel of SPEED_PANELS."""
+    return {
+        "y": "speed_mps",
+        "minus": "reference_mps",
+        "scale": MPS_TO_MPH,
+        "name": f"{name} error",
+        "panel": 1,
+        "line": {"color": colour, "width": 1},
+        "legendgroup": group,
+        "showlegend": False,
+    }
+
+
 def run_chart(run: Run, part: str, chart_id: str = "chart-run") -> dict:
-    """Speed against the reference (or the procedure's speed) of one part of one run."""
-    mph = 1 / MPH_TO_MPS
+    """Speed against the reference of one part of one run, the reference drawn over the speed.
+    A performance test is plotted from its pedal (or brake) step; a cycle has the speed error
+    beneath."""
+    title = f"{run.architecture.name}: {run.test_label if part == run.test else test_label(part)}"
+    url = series_url(run, part, "speed_mps,reference_mps")
+    speed = {"y": "speed_mps", "name": "speed", "scale": MPS_TO_MPH, "line": {"color": _colour(0)}}
+    reference = _reference("reference")
+    if part in PERFORMANCE_STEPS:
+        step_s, time_title = PERFORMANCE_STEPS[part]
+        source = {"url": url, "shift_s": step_s, "start_s": -LEAD_IN_S}
+        return {
+            "id": chart_id,
+            "title": title,
+            "fetch": [{**source, "traces": [speed, reference]}],
+            "layout": {"xaxis": {"title": {"text": time_title}}, "yaxis": SPEED_AXIS},
+        }
+    error = _speed_error("speed", _colour(0), "speed")
     return {
         "id": chart_id,
-        "title": f"{run.architecture.name}: {run.test_label if part == run.test else part}",
-        "fetch": [
-            {
-                "url": series_url(run, part, "speed_mps,reference_mps"),
-                "traces": [
-                    {
-                        "y": "reference_mps",
-                        "name": "reference",
-                        "scale": mph,
-                        "line": {"dash": "dot", "color": "#222"},
-                    },
-                    {"y": "speed_mps", "name": "speed", "scale": mph},
-                ],
-            }
-        ],
-        "layout": {
-            "xaxis": {"title": {"text": "time (s)"}},
-            "yaxis": {"title": {"text": "speed (mph)"}},
-        },
+        "title": title,
+        "fetch": [{"url": url, "traces": [{**speed, "legendgroup": "speed"}, error, reference]}],
+        "panels": SPEED_PANELS,
+        "layout": {"xaxis": TIME_AXIS},
     }
 
 
 def trace_charts(table: list[ArchitectureFigures], cycle: str) -> list[dict]:
-    """Speed vs reference, front/rear axle torque and SoC on ``cycle``, fetched per run: the
-    run standing for the architecture's own figure (a stale one named so)."""
-    speed, torque, soc = [], [], []
-    reference_drawn = False
-    for entry in table:
+    """Speed vs reference (the reference on top) with each speed error beneath, front/rear axle
+    torque in one panel per architecture, and SoC on ``cycle``, fetched per run: the run
+    standing for the architecture's own figure (a stale one named so)."""
+    speed, torque, soc, torque_panels = [], [], [], []
+    reference_url = None
+    for index, entry in enumerate(table):
         standing = entry.standing(cycle)
         run = standing.run
         if run is None:
             continue
         name = entry.architecture.name + (" (stale run)" if standing.stale else "")
+        colour, group = _colour(index), f"architecture-{index}"
         url = series_url(run, cycle)
-        mph = 1 / MPH_TO_MPS
-        traces = [{"y": "speed_mps", "name": name, "scale": mph}]
-        if not reference_drawn:
-            traces.insert(
-                0,
-                {
-                    "y": "reference_mps",
-                    "name": f"{cycle.upper()} reference",
-                    "scale": mph,
-                    "line": {"dash": "dot", "color": "#222"},
-                },
+        reference_url = reference_url or url
+        line = {"color": colour}
+        vehicle = {"y": "speed_mps", "name": name, "scale": MPS_TO_MPH, "line": line}
+        speed.append(
+            {
+                "url": url,
+                "traces": [{**vehicle, "legendgroup": group}, _speed_error(name, colour, group)],
+            }
+        )
+        axle_traces = [
+            {
+                "y": f"axle_torque_{axle}_nm",
+                "name": axle,
+                "panel": len(torque_panels),
+                "line": {"color": AXLE_COLOURS[axle], "width": 1},
+                "legendgroup": axle,
+            }
+            for axle, unit_id in (
+                ("front", entry.architecture.front_drive_unit_id),
+                ("rear", entry.architecture.rear_drive_unit_id),
             )
-            reference_drawn = True
-        speed.append({"url": url, "traces": traces})
-        axle_traces = []
-        if entry.architecture.front_drive_unit_id:
-            axle_traces.append({"y": "axle_torque_front_nm", "name": f"{name} front"})
-        if entry.architecture.rear_drive_unit_id:
-            axle_traces.append({"y": "axle_torque_rear_nm", "name": f"{name} rear"})
+            if unit_id
+        ]
+        torque_panels.append({"title": name})
         torque.append({"url": url, "traces": axle_traces})
-        soc.append({"url": url, "traces": [{"y": "soc", "name": name, "scale": 100}]})
+        soc.append({"url": url, "traces": [{**vehicle, "y": "soc", "scale": 100}]})
     if not speed:
         return []
-    time_axis = {"title": {"text": "time (s)"}}
+    _name_once([trace for source in torque for trace in source["traces"]])
+    # last: drawn over the vehicles
+    speed.append({"url": reference_url, "traces": [_reference(f"{cycle.upper()} reference")]})
     return [
         {
             "id": "chart-speed",
             "title": f"Speed vs reference, {cycle.upper()}",
             "fetch": speed,
-            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "speed (mph)"}}},
+            "panels": SPEED_PANELS,
+            "layout": {"xaxis": TIME_AXIS},
         },
         {
             "id": "chart-torque",
             "title": f"Front / rear axle torque, {cycle.upper()}",
             "fetch": torque,
-            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "axle torque (N·m)"}}},
+            "panels": torque_panels,
+            "shared": "xy",
+            "layout": {"xaxis": TIME_AXIS, "yaxis": {"title": {"text": "axle torque (N·m)"}}},
         },
         {
             "id": "chart-soc",
             "title": f"State of charge, {cycle.upper()}",
             "fetch": soc,
-            "layout": {"xaxis": time_axis, "yaxis": {"title": {"text": "SoC (%)"}}},
+            "layout": {"xaxis": TIME_AXIS, "yaxis": {"title": {"text": "SoC (%)"}}},
         },
     ]
 
 
 def energy_chart(strategies: list[dict]) -> dict | None:
-    traces = []
-    for item in strategies:
-        for index, (cycle, regen) in enumerate(
-            (c, r) for c in STRATEGY_CYCLES for r in (True, False)
-        ):
-            # only current figures are drawn
+    """Energy per strategy: a panel per cycle and regen setting (those with a figure), a bar
+    per architecture in each; only current figures are drawn."""
+    panels, traces = [], []
+    settings = [(c, r) for c in STRATEGY_CYCLES for r in (True, False)]
+    for index, (cycle, regen) in enumerate(settings):
+        panel = []
+        for number, item in enumerate(strategies):
             shown = [row for row in item["rows"] if row["cells"][index]["current"]]
-            x = [row["strategy"] for row in shown]
-            y = [round(row["cells"][index]["value"], 2) for row in shown]
-            if x:
-                setting = "on" if regen else "off"
-                label = f"{item['architecture'].name}, {cycle.upper()}, regen {setting}"
-                traces.append({"type": "bar", "x": x, "y": y, "name": label})
+            if shown:
+                panel.append(
+                    {
+                        "type": "bar",
+                        "x": [row["strategy"] for row in shown],
+                        "y": [round(row["cells"][index]["value"], 2) for row in shown],
+                        "name": item["architecture"].name,
+                        "marker": {"color": _colour(number)},
+                        "legendgroup": f"architecture-{number}",
+                        "panel": len(panels),
+                    }
+                )
+        if panel:
+            panels.append({"title": f"{cycle.upper()}, regen {'on' if regen else 'off'}"})
+            traces.extend(panel)
     if not traces:
         return None
+    _name_once(traces)
     return {
         "id": "chart-energy",
         "title": "Energy per strategy",
         "traces": traces,
+        "panels": panels,
+        "columns": 2,
+        "shared": "xy",
         "layout": {"barmode": "group", "yaxis": {"title": {"text": "kWh/100 mi"}}},
     }
 
@@ -343,41 +431,40 @@ def loss_breakdown(table: list[ArchitectureFigures], cycle: str, regen: bool) ->
     ]
     if not columns:
         return {"chart": None, "rows": [], "title": title}
-    x = [[arch.name for arch, _, _ in columns], [strategy for _, strategy, _ in columns]]
-    traces = []
+    breakdowns = [r["loss_breakdown"] for _, _, r in columns]
+    terms = []  # (name, colour, value per column): each unit's terms that it has, then the rest
     for index, axle in enumerate(("front", "rear")):
         for key, label, *colours in UNIT_LOSS_TERMS:
-            y = [_number((r["loss_breakdown"].get(axle) or {}).get(key)) for _, _, r in columns]
-            if any(v for v in y):
-                traces.append(
-                    {
-                        "type": "bar",
-                        "x": x,
-                        "y": y,
-                        "name": f"{axle} {label}",
-                        "marker": {"color": colours[index]},
-                    }
-                )
+            values = [_number((b.get(axle) or {}).get(key)) for b in breakdowns]
+            if any(values):
+                terms.append((f"{axle} {label}", colours[index], values))
     for key, label, colour in OTHER_LOSS_TERMS:
-        y = [_number(r["loss_breakdown"].get(key)) for _, _, r in columns]
-        traces.append({"type": "bar", "x": x, "y": y, "name": label, "marker": {"color": colour}})
+        terms.append((label, colour, [_number(b.get(key)) for b in breakdowns]))
+    # a panel per architecture, a stacked bar per strategy in it
+    architectures = list({arch.pk: arch for arch, _, _ in columns}.values())
+    traces = []
+    for name, colour, values in terms:
+        for panel, arch in enumerate(architectures):
+            mine = [k for k, (a, _, _) in enumerate(columns) if a.pk == arch.pk]
+            traces.append(
+                {
+                    "type": "bar",
+                    "x": [columns[k][1] for k in mine],
+                    "y": [values[k] for k in mine],
+                    "name": name,
+                    "marker": {"color": colour},
+                    "legendgroup": name,
+                    "panel": panel,
+                }
+            )
+    _name_once(traces)
     chart = {
         "id": f"chart-losses-{'on' if regen else 'off'}",
         "title": title.replace(" (kWh/100 mi)", ""),
         "traces": traces,
-        "layout": {
-            "barmode": "stack",
-            "legend": {
-                "orientation": "h",
-                "x": 0,
-                "y": -0.3,
-                "yanchor": "top",
-                "traceorder": "normal",
-            },
-            "height": 560,
-            "margin": {"t": 50, "r": 20, "b": 40},
-            "yaxis": {"title": {"text": "loss (kWh/100 mi)"}},
-        },
+        "panels": [{"title": arch.name} for arch in architectures],
+        "shared": "xy",
+        "layout": {"barmode": "stack", "yaxis": {"title": {"text": "loss (kWh/100 mi)"}}},
     }
     return {"chart": chart, "rows": rows, "title": title}
 
@@ -435,30 +522,23 @@ def _vehicle(architecture: Architecture) -> Vehicle:
 
 
 def envelope_chart(vehicles: list[tuple[Architecture, Vehicle]]) -> dict:
-    """Motoring (positive) and regen (negative) motor torque limits over motor speed."""
+    """Motoring (positive) and regen (negative) motor torque limits over motor speed: one curve
+    per drive unit, both limits in it, coloured by architecture and dashed by axle."""
     traces = []
-    for arch, vehicle in vehicles:
+    for index, (arch, vehicle) in enumerate(vehicles):
         for axle, unit in vehicle.units.items():
             speed_radps = np.linspace(0.0, unit.max_speed_radps * 0.999, 120)
             rpm = (speed_radps / RPM_TO_RADPS).round(0).tolist()
-            label = f"{arch.name} {axle} ({unit.name})"
+            motoring = np.round(unit.max_torque_nm(speed_radps), 2).tolist()
+            regen = np.round(-unit.max_regen_torque_nm(speed_radps), 2).tolist()
             traces.append(
                 {
                     "type": "scatter",
                     "mode": "lines",
-                    "x": rpm,
-                    "y": np.round(unit.max_torque_nm(speed_radps), 2).tolist(),
-                    "name": f"{label} motoring",
-                }
-            )
-            traces.append(
-                {
-                    "type": "scatter",
-                    "mode": "lines",
-                    "line": {"dash": "dash"},
-                    "x": rpm,
-                    "y": np.round(-unit.max_regen_torque_nm(speed_radps), 2).tolist(),
-                    "name": f"{label} regen",
+                    "x": [*rpm, None, *rpm],  # the gap parts the motoring and the regen limit
+                    "y": [*motoring, None, *regen],
+                    "name": f"{arch.name} {axle} ({unit.name})",
+                    "line": {"color": _colour(index), "dash": AXLE_DASH.get(axle, "solid")},
                 }
             )
     return {
@@ -467,27 +547,31 @@ def envelope_chart(vehicles: list[tuple[Architecture, Vehicle]]) -> dict:
         "traces": traces,
         "layout": {
             "xaxis": {"title": {"text": "motor speed (rpm)"}},
-            "yaxis": {"title": {"text": "motor torque (N·m)"}},
+            "yaxis": {"title": {"text": "motor torque (N·m), negative: regen"}},
         },
     }
 
 
 def pedal_charts(vehicles: list[tuple[Architecture, Vehicle]]) -> list[dict]:
-    """The pedal map: request = pedal^n x available total axle torque at each speed."""
+    """The pedal map: request = pedal^n x available total axle torque at each speed (a panel
+    per speed, a curve per architecture)."""
     pedal = np.linspace(0.0, 1.0, 51)
+    x = pedal.round(3).tolist()
     fraction, torque = [], []
-    for arch, vehicle in vehicles:
+    for index, (arch, vehicle) in enumerate(vehicles):
         exponent = vehicle.controller["pedal_exponent"]
+        line = {"color": _colour(index)}
         fraction.append(
             {
                 "type": "scatter",
                 "mode": "lines",
-                "x": pedal.round(3).tolist(),
+                "x": x,
                 "y": (pedal**exponent).round(4).tolist(),
-                "name": f"{arch.name} (n = {exponent:g})",
+                "name": f"{arch.name} (n\u00a0=\u00a0{exponent:g})",  # one word when wrapped
+                "line": line,
             }
         )
-        for speed_mph in PEDAL_SPEEDS_MPH:
+        for panel, speed_mph in enumerate(PEDAL_SPEEDS_MPH):
             wheel_radps = speed_mph * MPH_TO_MPS / vehicle.radius_m
             available = 0.0
             for unit in vehicle.units.values():
@@ -497,11 +581,15 @@ def pedal_charts(vehicles: list[tuple[Architecture, Vehicle]]) -> list[dict]:
                 {
                     "type": "scatter",
                     "mode": "lines",
-                    "x": pedal.round(3).tolist(),
+                    "x": x,
                     "y": (pedal**exponent * available).round(1).tolist(),
-                    "name": f"{arch.name} @ {speed_mph} mph",
+                    "name": arch.name,
+                    "line": line,
+                    "legendgroup": f"architecture-{index}",
+                    "panel": panel,
                 }
             )
+    _name_once(torque)
     pedal_axis = {"title": {"text": "pedal position (0-1)"}}
     return [
         {
@@ -514,6 +602,9 @@ def pedal_charts(vehicles: list[tuple[Architecture, Vehicle]]) -> list[dict]:
             "id": "chart-pedal-torque",
             "title": "Pedal map: total axle torque requested",
             "traces": torque,
+            "panels": [{"title": f"at {speed:g} mph"} for speed in PEDAL_SPEEDS_MPH],
+            "columns": 2,
+            "shared": "xy",
             "layout": {"xaxis": pedal_axis, "yaxis": {"title": {"text": "axle torque (N·m)"}}},
         },
     ]
@@ -530,7 +621,10 @@ def comparison(architectures: list[Architecture], cycle: str = "udds", baseline:
     if energy is not None:
         charts.append(energy)
     breakdown_cycle = cycle if cycle in STRATEGY_CYCLES else STRATEGY_CYCLES[0]
-    losses = [loss_breakdown(table, breakdown_cycle, regen) for regen in (False, True)]
+    losses = [
+        {**loss_breakdown(table, breakdown_cycle, regen), "cycle": breakdown_cycle}
+        for regen in (False, True)
+    ]
     charts.extend(item["chart"] for item in losses if item["chart"] is not None)
     charts.extend(uo_split_maps(vehicles))
     charts.append(envelope_chart(vehicles))
@@ -550,4 +644,10 @@ def comparison(architectures: list[Architecture], cycle: str = "udds", baseline:
         "losses": losses,
         "charts": charts,
         "missing": missing_combinations(table),
+        # the strategies the page names by their codes, with what each does
+        "strategy_legend": strategy_legend(
+            [a.strategy for a in architectures]
+            + [row["strategy"] for item in strategies for row in item["rows"]]
+            + [row["strategy"] for item in losses for row in item["rows"]]
+        ),
     }

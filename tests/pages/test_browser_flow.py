@@ -133,12 +133,12 @@ def test_it_turns_requirements_verified_by_a_run_and_by_a_scenario(page):
     # Attach a run: TC-PERF-001 (IVM-60 <= 6.5 s) verifies PSC-PERF-001.
     perf = Requirement.objects.get(identifier="PSC-PERF-001")
     page.goto(f"{page.base}/requirements/{perf.pk}/")
-    assert page.inner_text("#requirement-status") == "not_verified"
+    assert page.inner_text("#requirement-status") == "Not verified"
     form = page.locator("form.attach-run[data-case='TC-PERF-001']")
     form.locator("select").select_option(str(run.pk))
     form.locator("button[type=submit]").click()
     page.wait_for_selector("#requirement-status.verified")
-    assert page.inner_text("#requirement-status") == "verified"
+    assert page.inner_text("#requirement-status") == "Verified"
     assert "measured" in page.inner_text(".verification")
     assert_charts_drawn(page)  # the run's chart in the evidence chain
     shoot(page, "requirement-run-evidence")
@@ -146,7 +146,7 @@ def test_it_turns_requirements_verified_by_a_run_and_by_a_scenario(page):
     # Run a scenario: TC-SAFE-002 verifies PSC-PM-002 with its expectations shown.
     safety = Requirement.objects.get(identifier="PSC-PM-002")
     page.goto(f"{page.base}/requirements/{safety.pk}/")
-    assert page.inner_text("#requirement-status") == "not_verified"
+    assert page.inner_text("#requirement-status") == "Not verified"
     page.click("button.run-scenario[data-case='TC-SAFE-002']")
     page.wait_for_selector("#requirement-status.verified")
     expectations = page.locator("table.expectations")
