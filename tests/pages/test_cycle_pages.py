@@ -116,15 +116,11 @@ def test_in_a_browser_the_cycle_is_drawn_and_its_run_has_figures(page, tmp_path)
     page.select_option("#id_architecture", str(architecture.pk))
     page.click("#cycle-run-form button[type=submit]")
     page.wait_for_url("**/runs/*/")
+    # the run page follows the run and reloads itself when it has finished
+    page.wait_for_selector("#job[data-status=succeeded][data-poll=false]", timeout=60_000)
     run = Run.objects.get(cycle__name="Browser loop")
-    for _ in range(600):
-        run.refresh_from_db()
-        if run.status in ("succeeded", "failed"):
-            break
-        page.wait_for_timeout(100)
     assert run.status == "succeeded", run.error
-    page.reload()
     assert "cycle Browser loop" in page.inner_text("h1")
-    assert "energy_kwh_per_100mi" in page.inner_text("body")
+    assert "kWh/100 mi" in page.inner_text("table.run-figures")
     assert_charts_drawn(page)
     shoot(page, "cycle-run")
