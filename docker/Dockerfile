@@ -9,7 +9,14 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
     DJANGO_SETTINGS_MODULE=evstudy.settings \
-    GUNICORN_CMD_ARGS="--workers 2 --timeout 60 --graceful-timeout 30"
+    GUNICORN_CMD_ARGS="--workers 2 --timeout 60 --graceful-timeout 30" \
+    MPLCONFIGDIR=/tmp/matplotlib
+
+# Pango, HarfBuzz and a font: what WeasyPrint needs to lay out the trade-study report as a PDF.
+RUN apt-get update \
+    && apt-get install -y --no-install-recommends \
+        libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz-subset0 fonts-dejavu-core \
+    && rm -rf /var/lib/apt/lists/*
 
 RUN groupadd --system --gid 1000 evstudy \
     && useradd --system --uid 1000 --gid evstudy --home-dir /app --shell /usr/sbin/nologin evstudy

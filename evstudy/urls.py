@@ -7,6 +7,7 @@ from django.urls import include, path
 urlpatterns = [
     path("", include("evstudy.web.urls")),
     path("", include("evstudy.projects.urls", namespace="projects")),
+    path("", include("evstudy.report.urls", namespace="report")),
     path("", include("tradestudy.urls", namespace="tradestudy")),
     path("", include("requirements_db.urls", namespace="requirements_db")),
     path("admin/", admin.site.urls),
