@@ -8,6 +8,7 @@ ALLOWED_HOSTS; a bad value stops start-up with a message naming the variable (ev
 from pathlib import Path
 
 from django.core.exceptions import ImproperlyConfigured
+from whitenoise.compress import Compressor
 
 from evstudy.env import (
     env_bool,
@@ -55,9 +56,14 @@ INSTALLED_APPS = [
     "django.contrib.contenttypes",
     "django.contrib.sessions",
     "django.contrib.messages",
+    # runserver leaves static files to WhiteNoise too, so it sends the same headers and
+    # compressed variants as a deployment.
+    "whitenoise.runserver_nostatic",
     "django.contrib.staticfiles",
     "rest_framework",
     "drf_spectacular",
+    # Swagger UI and Redoc as static files of the app (/api/v1/docs/, /api/v1/redoc/), no CDN.
+    "drf_spectacular_sidecar",
     "evstudy.api",
     "evstudy.projects",
     "evstudy.web",
@@ -73,6 +79,9 @@ MIDDLEWARE = [
     "whitenoise.middleware.WhiteNoiseMiddleware",
     # After WhiteNoise, so the Server-Timing header measures pages, not static files.
     "evstudy.web.middleware.ServerTimingMiddleware",
+    # The pages gzipped for a browser that accepts it (static files come compressed from
+    # WhiteNoise, above); CSRF tokens are masked per response.
+    "evstudy.web.middleware.PageGZipMiddleware",
     "django.contrib.sessions.middleware.SessionMiddleware",
     "django.middleware.common.CommonMiddleware",
     "django.middleware.csrf.CsrfViewMiddleware",
@@ -136,6 +145,9 @@ STATICFILES_FINDERS = [
     "evstudy.web.finders.PlotlyJsFinder",
 ]
 WHITENOISE_ADD_HEADERS_FUNCTION = immutable_vendor_headers
+# collectstatic writes gzip and brotli variants of the files; source maps (Swagger UI's and
+# Redoc's) are only for a browser's developer tools, not worth compressing at build time.
+WHITENOISE_SKIP_COMPRESS_EXTENSIONS = [*Compressor.SKIP_COMPRESS_EXTENSIONS, "map"]
 
 LOGIN_URL = "login"
 LOGIN_REDIRECT_URL = "home"
@@ -263,6 +275,12 @@ SPECTACULAR_SETTINGS = {
     "SERVE_PERMISSIONS": ["rest_framework.permissions.AllowAny"],
     "SERVE_AUTHENTICATION": [],
     "COMPONENT_SPLIT_REQUEST": True,
+    # /api/v1/docs/ and /api/v1/redoc/ load Swagger UI and Redoc from drf-spectacular-sidecar.
+    "SWAGGER_UI_DIST": "SIDECAR",
+    "SWAGGER_UI_FAVICON_HREF": "SIDECAR",
+    "REDOC_DIST": "SIDECAR",
+    # No validator badge: it would be a request to another host.
+    "SWAGGER_UI_SETTINGS": {"deepLinking": True, "validatorUrl": None},
     "POSTPROCESSING_HOOKS": [
         "drf_spectacular.hooks.postprocess_schema_enums",
         "evstudy.api.schema.document_error_responses",

@@ -1,7 +1,10 @@
-"""The home page: the way into every other page, with what the user's projects hold."""
+"""The home page: the way into every other page, with what the user's projects hold; and
+/favicon.ico."""
 
 from django.contrib.auth.decorators import login_required
-from django.shortcuts import render
+from django.shortcuts import redirect, render
+from django.templatetags.static import static
+from django.views.decorators.cache import cache_control
 
 from evstudy.projects import access
 from evstudy.projects.views import projects_with_roles
@@ -24,3 +27,9 @@ def home(request):
             "projects": projects_with_roles(user),
         },
     )
+
+
+@cache_control(public=True, max_age=86_400)
+def favicon(request):
+    """The icon of browsers that ask for /favicon.ico instead of reading the page's icon link."""
+    return redirect(static("web/favicon.svg"))

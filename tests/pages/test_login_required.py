@@ -1,8 +1,11 @@
 """Every page asks for a login; the pages answer for a signed-in user; forms name the field
-at fault; plotly.js comes from the app itself with long cache headers, never from a CDN."""
+at fault; plotly.js comes from the app itself with long cache headers, compressed, never from a
+CDN."""
 
+import gzip
 import re
 
+import brotli
 import pytest
 from django.contrib.auth import get_user_model
 
@@ -93,6 +96,18 @@ def test_it_serves_plotly_from_the_app_with_long_cache_headers(client, loaded):
     assert "max-age=31536000" in response["Cache-Control"]
     body = b"".join(response.streaming_content)
     assert body.startswith(b"/**\n* plotly.js v")
+    # compressed for a browser that accepts it (4.9 MB as about 1.2 MB), cached as long
+    for accepted, encoding, decompress in (
+        ("gzip", "gzip", gzip.decompress),
+        ("gzip, deflate, br", "br", brotli.decompress),
+    ):
+        response = client.get(f"/static/{plotly_static_path()}", HTTP_ACCEPT_ENCODING=accepted)
+        assert response["Content-Encoding"] == encoding
+        assert "max-age=31536000" in response["Cache-Control"]
+        assert "Accept-Encoding" in response["Vary"]
+        compressed = b"".join(response.streaming_content)
+        assert len(compressed) < len(body) / 3
+        assert decompress(compressed) == body
 
 
 def test_it_names_the_field_of_a_bad_architecture(client, loaded):
@@ -103,7 +118,7 @@ def test_it_names_the_field_of_a_bad_architecture(client, loaded):
         "/architectures/new/",
         {"name": arch.name, "body": arch.body_id, "strategy": "XX"},
     )
-    assert response.status_code == 200
+    assert response.status_code == 400  # the form again, with its errors
     errors = response.context["form"].errors
     assert set(errors) >= {"name", "battery", "front_drive_unit", "rear_drive_unit", "strategy"}
     assert Architecture.objects.count() == before
