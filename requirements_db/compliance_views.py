@@ -19,6 +19,7 @@ from evstudy.projects import access
 from evstudy.projects.forms import scope, with_project
 from requirements_db.compliance import STALE, Compliance, compliance
 from requirements_db.models import TestCase
+from tradestudy.architectures.forms import chosen_ids
 from tradestudy.models import Architecture
 
 DEFAULT_AT_MOST = 6
@@ -39,17 +40,6 @@ class ComplianceForm(forms.Form):
     def __init__(self, *args, user, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         scope(self.fields["architectures"], user, act=False, label=with_project(str, user))
-
-
-def chosen_ids(query: QueryDict) -> list[str]:
-    """The ``architectures`` values of a query, repeated (``=1&architectures=2``) or in one
-    comma-separated value (``=1,2``), blanks dropped."""
-    return [
-        piece.strip()
-        for raw in query.getlist("architectures")
-        for piece in raw.split(",")
-        if piece.strip()
-    ]
 
 
 @login_required

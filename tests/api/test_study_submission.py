@@ -66,12 +66,12 @@ def test_it_refuses_a_study_too_large_for_one_request(api, architecture, no_disp
         "strategies": ["FR", "TA", "PO"],
         "regen": [True, False],
     }
-    from tradestudy.studies import api as studies_api
+    from tradestudy.studies import services as study_services
 
-    studies_api.MAX_RUNS_PER_STUDY, saved = 5, studies_api.MAX_RUNS_PER_STUDY
+    study_services.MAX_RUNS_PER_STUDY, saved = 5, study_services.MAX_RUNS_PER_STUDY
     try:
         response = api.post("/api/v1/studies/", body, format="json")
     finally:
-        studies_api.MAX_RUNS_PER_STUDY = saved
+        study_services.MAX_RUNS_PER_STUDY = saved
     assert response.status_code == 400
     assert response.json() == {"non_field_errors": ["6 runs; at most 5 per study"]}

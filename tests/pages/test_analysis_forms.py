@@ -75,7 +75,7 @@ def test_a_bad_log_is_named_by_line_next_to_the_file_field(member, arch2):
     )
     assert response.status_code == 400
     assert "line 4" in errors(response)["file"][0]
-    assert errors(response)["resample_s"] == ["must be a number > 0"]
+    assert errors(response)["resample_s"] == ["must be a number of at least 1e-06 s"]
     assert 'data-field="file"' in response.content.decode()
     assert not DriveLog.objects.exists() and not ValidationRun.objects.exists()
 
@@ -124,17 +124,17 @@ def test_the_sweep_form_defines_and_queues_a_sweep(member, arch2, no_dispatch):
             "start_1": "2300",
             "stop_1": "2500",
             "num_1": "3",
-            "tests": ["ivm60"],
+            "tests": ["ivm60", "udds"],
             "objective_1": "ivm60_s",
             "sense_1": "min",
-            "objective_2": "mass_kg",
+            "objective_2": "energy_kwh_per_100mi",
             "sense_2": "min",
         },
     )
     sweep = Sweep.objects.get(name="Client sweep")
     assert response.status_code == 302 and response["Location"] == f"/sweeps/{sweep.uuid}/"
-    assert sweep.points == 3 and sweep.runs.count() == 3
-    assert sweep.objectives == [["ivm60_s", "min"], ["mass_kg", "min"]]
+    assert sweep.points == 3 and sweep.runs.count() == 6  # a run per point and test
+    assert sweep.objectives == [["ivm60_s", "min"], ["energy_kwh_per_100mi", "min"]]
 
 
 def test_the_calibration_form_names_the_fields_and_the_target_at_fault(member, arch2):
@@ -210,7 +210,7 @@ def test_a_calibration_from_the_form_shows_its_fit_and_the_new_version(member, a
     job.refresh_from_db()
     assert job.status == "succeeded", job.error
     html = member.get(f"/calibrations/{job.pk}/").content.decode()
-    assert 'id="fitted-table"' in html and "battery.auxiliary_load_w" in html
+    assert 'id="fitted-table"' in html and "Battery auxiliary load (W)" in html
     assert 'id="correlation-table"' in html and 'id="target-table"' in html
     version = job.calibrated_architecture
     assert version.name == "Architecture 2 (fitted by the page test)"

@@ -40,7 +40,7 @@ def test_it_imports_a_fastsim_vehicle_and_calibrates_an_architecture(page):
     page.fill("#id_bounds", "battery.auxiliary_load_w 0 3000")
     page.fill("#id_max_nfev", "15")
     page.select_option("#id_measured-0-test", "udds")
-    page.fill("#id_measured-0-metric", "energy_kwh_per_100mi")
+    page.select_option("#id_measured-0-metric", "energy_kwh_per_100mi")
     page.click("#calibration-form button[type=submit]")
     assert page.locator("#field-measured-0-value .error").count() == 1
     shoot(page, "calibration-form-errors")

@@ -13,6 +13,7 @@ from django import forms
 from django.core.exceptions import ValidationError
 from django.db.models import Q
 from django.forms.models import construct_instance
+from django.http import QueryDict
 
 import simcore
 from evstudy.projects import access
@@ -21,13 +22,34 @@ from evstudy.projects.models import unique_in_project
 from evstudy.uploads import form_text
 from simcore.errors import SpecError
 from simcore.fastsim_import import parse_fastsim_yaml
+from simcore.procedures import refusal
 from simcore.spec import SCHEMA, Field, parse_spec
 from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES, strategy_label
 from tradestudy.comparison import TRACE_CYCLES
+from tradestudy.formatting import input_number, spec_label
+from tradestudy.forms import STRATEGY_HELP, StrategySelect
 from tradestudy.models import Architecture
 from tradestudy.spec_fields import _bound_text, split_error_path
 
 REGEN_CHOICES = [("on", "regen on"), ("off", "regen off")]
+
+
+def chosen_ids(query: QueryDict) -> list[str]:
+    """The ``architectures`` values of a query, repeated (``=1&architectures=2``) or in one
+    comma-separated value (``=1,2``), blanks dropped."""
+    return [
+        piece.strip()
+        for raw in query.getlist("architectures")
+        for piece in raw.split(",")
+        if piece.strip()
+    ]
+
+
+def with_chosen_ids(query: QueryDict) -> QueryDict:
+    """A copy of ``query`` whose ``architectures`` are one id per value."""
+    data = query.copy()
+    data.setlist("architectures", chosen_ids(query))
+    return data
 
 
 class CompareForm(forms.Form):
@@ -74,7 +96,8 @@ class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
     strategy = forms.ChoiceField(
         choices=STRATEGY_FORM_CHOICES,
         initial=SCHEMA["controller"].children["strategy"].default,
-        help_text="torque-distribution strategy",
+        widget=StrategySelect,
+        help_text=STRATEGY_HELP,
     )
     regen = forms.BooleanField(required=False, initial=True, label="Regenerative braking")
     tests = forms.MultipleChoiceField(
@@ -110,6 +133,12 @@ class ArchitectureForm(ProjectChoiceMixin, forms.ModelForm):
             message = "choose a front or a rear drive unit (or both)"
             self.add_error("front_drive_unit", message)
             self.add_error("rear_drive_unit", message)
+        strategy = cleaned.get("strategy") or "FR"
+        problem = next(
+            filter(None, (refusal(strategy, t) for t in cleaned.get("tests") or [])), None
+        )
+        if problem:
+            self.add_error("tests", problem)
         # The controller is not a form field; the model's clean validates the whole document.
         self.instance.controller = {
             "strategy": cleaned.get("strategy") or "FR",
@@ -161,75 +190,16 @@ class FastsimImportForm(ProjectChoiceMixin, forms.Form):
 
 # The objects of the spec edited key by key, and their headings on the page.
 SPEC_SECTIONS = {"controller": "Controller calibration", "environment": "Environment"}
-# How a spec key's unit suffix reads in a label; the longest suffix that matches wins.
-UNIT_SUFFIXES = {
-    "a": "A",
-    "g": "g",
-    "j_per_k": "J/K",
-    "k": "K",
-    "k_per_w": "K/W",
-    "kg": "kg",
-    "kg_m2": "kg m²",
-    "kpa": "kPa",
-    "kw": "kW",
-    "kwh": "kWh",
-    "m": "m",
-    "m2": "m²",
-    "mps": "m/s",
-    "mps2": "m/s²",
-    "n_per_m": "N/m",
-    "n_per_mps": "N/(m/s)",
-    "nm": "N m",
-    "ohm": "Ω",
-    "pa": "Pa",
-    "rpm": "rpm",
-    "s": "s",
-    "v": "V",
-    "w": "W",
-}
-# Abbreviations written as the domain writes them.
-LABEL_WORDS = {"cg": "CG", "epa": "EPA", "fr": "FR", "po": "PO", "soc": "SoC"}
-# Keys whose words alone say too little.
-SPEC_LABELS = {
-    "strategy": "Torque-distribution strategy",
-    "regen": "Regenerative braking",
-    "fr_rear_share": "FR rear torque share",
-    "po_lambda": "PO penalty weight (W per W)",
-    "regen_soc_derate": "Regen derate by state of charge",
-    "regen_speed_derate": "Regen derate by speed",
-    "driver": "Driver speed controller",
-    "grade": "Road grade (rise/run)",
-}
+# A key's label (its words and unit) is tradestudy.formatting's spec_label, shared with the
+# pages that show the spec.
 _INTEGER = re.compile(r"[+-]?\d+")
-
-
-def spec_label(key: str) -> str:
-    """A spec key as a label, its unit in brackets: ``Ambient temperature (K)``."""
-    if key in SPEC_LABELS:
-        return SPEC_LABELS[key]
-    words = key.split("_")
-    unit = ""
-    for start in range(1, len(words)):
-        suffix = "_".join(words[start:])
-        if suffix in UNIT_SUFFIXES:
-            unit, words = UNIT_SUFFIXES[suffix], words[:start]
-            break
-    text = " ".join(LABEL_WORDS.get(word, word) for word in words)
-    text = text[:1].upper() + text[1:]
-    return f"{text} ({unit})" if unit else text
-
-
-def _number_text(value: Any) -> str:
-    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
-        return str(int(value))
-    return str(value)
 
 
 def _default_text(f: Field) -> str:
     if f.kind == "bool":
         return "on" if f.default else "off"
     if f.kind in ("number", "integer"):
-        return _number_text(f.default)
+        return input_number(f.default)
     return str(f.default)
 
 
@@ -334,7 +304,7 @@ def spec_form_field(key: str, f: Field) -> forms.Field:
     if f.kind in ("number", "integer"):
         attrs = {"inputmode": "numeric" if f.kind == "integer" else "decimal"}
         if f.default is not None:
-            attrs["placeholder"] = _number_text(f.default)
+            attrs["placeholder"] = input_number(f.default)
         return SpecNumberField(
             integer=f.kind == "integer", widget=forms.TextInput(attrs=attrs), **common
         )
@@ -347,7 +317,8 @@ def spec_form_field(key: str, f: Field) -> forms.Field:
         name = strategy_label if f.kind == "strategy" else str
         blank = f"default: {name(f.default)}" if f.default is not None else "left to simcore"
         choices = [("", blank), *((choice, name(choice)) for choice in f.choices)]
-        return forms.TypedChoiceField(choices=choices, empty_value=None, **common)
+        widget = StrategySelect if f.kind == "strategy" else forms.Select
+        return forms.TypedChoiceField(choices=choices, empty_value=None, widget=widget, **common)
     if f.kind == "string":
         attrs = {"placeholder": f.default} if f.default else {}
         return forms.CharField(empty_value=None, widget=forms.TextInput(attrs=attrs), **common)

@@ -22,11 +22,13 @@ from tradestudy.architectures.forms import (
     CompareForm,
     FastsimImportForm,
     RunMissingForm,
-    spec_label,
+    with_chosen_ids,
 )
 from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.choices import strategy_label
 from tradestudy.comparison import HEADLINE, comparison, missing_combinations
 from tradestudy.figures import figures_for, figures_of, leaves
+from tradestudy.formatting import capitalised, spec_label, spec_value
 from tradestudy.models import Architecture, Study
 from tradestudy.studies import services as study_services
 
@@ -45,7 +47,7 @@ def compare(request):
             initial={"architectures": request.GET.getlist("with")}, user=request.user
         )
     else:
-        form = CompareForm(request.GET or None, user=request.user)
+        form = CompareForm(with_chosen_ids(request.GET) if request.GET else None, user=request.user)
     context = {"form": form}
     if form.is_valid():
         architectures = list(
@@ -143,6 +145,7 @@ def architecture_new(request):
         request,
         "tradestudy/architecture_form.html",
         {"form": form, "fastsim_form": FastsimImportForm(user=request.user)},
+        status=400 if request.method == "POST" else 200,
     )
 
 
@@ -208,7 +211,7 @@ def architecture_list(request):
         }
         for entry in table
     ]
-    columns = [{"label": fig.label, "unit": fig.unit} for _, fig in headline]
+    columns = [{"label": capitalised(fig.label), "unit": fig.unit} for _, fig in headline]
     return render(
         request,
         "tradestudy/architecture_list.html",
@@ -225,7 +228,9 @@ def spec_sections(document: dict) -> list[dict]:
             if key in ("axle", "name", "notes"):
                 continue
             for path, leaf in leaves(value, key):
-                out.append((" / ".join(spec_label(part) for part in path.split(".")), _show(leaf)))
+                label = " / ".join(spec_label(part) for part in path.split("."))
+                shown = strategy_label(leaf) if path == "strategy" else spec_value(leaf)
+                out.append((label, shown))
         return out
 
     sections = [{"title": "Body", "rows": rows(document.get("body") or {})}]
@@ -245,17 +250,6 @@ def spec_sections(document: dict) -> list[dict]:
             {"title": title, "rows": rows(values) if values else [("", "simcore's defaults")]}
         )
     return sections
-
-
-def _show(value) -> str:
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return f"{value:g}"
-    if isinstance(value, list):
-        shown = ", ".join(_show(v) for v in value[:8])
-        return f"[{shown}{', ...' if len(value) > 8 else ''}] ({len(value)} values)"
-    return "-" if value is None else str(value)
 
 
 @login_required

@@ -6,15 +6,18 @@ from django import forms
 from django.core.exceptions import ValidationError
 
 from simcore.parameters import CALIBRATION_PARAMETERS
+from simcore.procedures import metric_keys
+from tradestudy.calibration.services import MAX_NFEV_LIMIT
 from tradestudy.choices import TEST_CHOICES
+from tradestudy.formatting import figure_heading
 from tradestudy.forms import (
     REGEN_OR_SPEC,
-    STRATEGY_OR_SPEC,
     ArchitectureJobForm,
     architecture_queryset,
     parameter_choices,
     parse_log_upload,
     regen_value,
+    strategy_field,
 )
 from tradestudy.models import Architecture
 
@@ -39,10 +42,10 @@ class CalibrationForm(ArchitectureJobForm):
         label="Logged drive (CSV)",
         help_text="a target: the logged signals; or give measured results below",
     )
-    strategy = forms.ChoiceField(choices=STRATEGY_OR_SPEC, required=False)
+    strategy = strategy_field()
     regen = forms.ChoiceField(choices=REGEN_OR_SPEC, required=False, label="Regen")
     max_nfev = forms.IntegerField(
-        initial=60, min_value=1, max_value=500, label="Most residual evaluations"
+        initial=60, min_value=1, max_value=MAX_NFEV_LIMIT, label="Most residual evaluations"
     )
     name = forms.CharField(
         required=False,
@@ -87,9 +90,14 @@ class CalibrationForm(ArchitectureJobForm):
 
 class MeasuredTargetForm(forms.Form):
     test = forms.ChoiceField(
-        choices=[("", "-")] + [c for c in TEST_CHOICES if c[0] != "all"], required=False
+        choices=[("", "Choose a test")] + [c for c in TEST_CHOICES if c[0] != "all"],
+        required=False,
     )
-    metric = forms.CharField(required=False, max_length=100, help_text="e.g. mpge")
+    metric = forms.ChoiceField(
+        choices=[("", "Choose a figure")] + [(k, figure_heading("", k)) for k in metric_keys()],
+        required=False,
+        help_text="a figure the test reports",
+    )
     value = forms.FloatField(required=False)
     sigma = forms.FloatField(required=False, min_value=0)
 

@@ -20,7 +20,9 @@ from django.utils import timezone
 import simcore
 from simcore.calibration import calibrate, parse_target
 from simcore.parameters import CALIBRATION_PARAMETERS, get_value, resolve
+from simcore.procedures import PROCEDURES
 from tradestudy.architectures.services import architecture_from_spec
+from tradestudy.formatting import test_label
 from tradestudy.jobs import transport
 from tradestudy.jobs.claims import Claim, error_text, finish, report_progress
 from tradestudy.jobs.kinds import JobKind, register
@@ -128,6 +130,15 @@ def check_targets(document: dict, targets: Any, *, project_id: int) -> list[dict
             parse_target(target)
         except simcore.SimcoreInputError as exc:
             raise ValidationError({"targets": f"{where}: {exc}"}) from None
+        # a metric the test does not report would fail the job once it runs
+        procedure = PROCEDURES.get(target["test"])
+        if procedure is not None and procedure.figure(target["metric"]) is None:
+            raise ValidationError(
+                {
+                    "targets": f"{where}: {test_label(target['test'])} does not report "
+                    f"{target['metric']!r}"
+                }
+            )
         out.append(dict(target))
     return out
 

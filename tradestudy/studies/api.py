@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import uuid
 
+from django.core.exceptions import NON_FIELD_ERRORS
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import (
     OpenApiResponse,
@@ -15,6 +16,7 @@ from rest_framework.decorators import action
 from rest_framework.exceptions import ValidationError
 from rest_framework.renderers import JSONRenderer
 from rest_framework.response import Response
+from rest_framework.settings import api_settings
 
 from evstudy.api.filters import Filter
 from evstudy.api.idempotency import submit_once
@@ -36,7 +38,6 @@ from tradestudy.api.common import (
     StrategyField,
     api_path,
     runs_by_status,
-    strategy_error,
 )
 from tradestudy.choices import (
     TEST_CHOICES,
@@ -45,10 +46,8 @@ from tradestudy.jobs.api import RunSummarySerializer, flatten
 from tradestudy.models import (
     Study,
 )
+from tradestudy.studies import headlines
 from tradestudy.studies import services as study_services
-
-# A study's runs are created in one request; this bounds what one request may ask for.
-MAX_RUNS_PER_STUDY = 1000
 
 
 class StudyCreateSerializer(serializers.Serializer):
@@ -72,21 +71,13 @@ class StudyCreateSerializer(serializers.Serializer):
     )
 
     def validate(self, attrs):
-        count = (
-            len(set(attrs["architectures"]))
-            * len(attrs["tests"])
-            * max(1, len(attrs["strategies"]))
-            * max(1, len(attrs["regen"]))
+        problems = study_services.study_problems(
+            attrs["architectures"], attrs["tests"], attrs["strategies"], attrs["regen"]
         )
-        if count > MAX_RUNS_PER_STUDY:
-            raise serializers.ValidationError(
-                {"non_field_errors": [f"{count} runs; at most {MAX_RUNS_PER_STUDY} per study"]}
-            )
-        for strategy in attrs["strategies"]:
-            for test in attrs["tests"]:
-                problem = strategy_error(strategy, test)
-                if problem:
-                    raise serializers.ValidationError({"strategies": [problem]})
+        if problems:
+            # a form's non-field errors are the API's non_field_errors
+            problems[api_settings.NON_FIELD_ERRORS_KEY] = problems.pop(NON_FIELD_ERRORS, None)
+            raise serializers.ValidationError({k: v for k, v in problems.items() if v})
         return attrs
 
 
@@ -137,6 +128,27 @@ class StudySerializer(ScopedModelSerializer):
         }
 
 
+class StudyRunSerializer(RunSummarySerializer):
+    """A run of the study as the study lists it: its summary, wall time and headline figures."""
+
+    headline_figures = serializers.SerializerMethodField()
+
+    class Meta(RunSummarySerializer.Meta):
+        fields = [*RunSummarySerializer.Meta.fields, "wall_time_s", "headline_figures"]
+        read_only_fields = fields
+
+    @extend_schema_field(
+        {
+            "type": "object",
+            "additionalProperties": {"type": "number", "nullable": True},
+            "example": {"udds.energy_kwh_per_100mi": 19.8, "udds.mpge": 153.4},
+            "description": "the headline figures of the run's test, by test.figure",
+        }
+    )
+    def get_headline_figures(self, obj) -> dict:
+        return headlines.values(obj, headlines.run_columns(obj))
+
+
 class StudyDetailSerializer(StudySerializer):
     runs = serializers.SerializerMethodField()
 
@@ -144,12 +156,14 @@ class StudyDetailSerializer(StudySerializer):
         fields = [*StudySerializer.Meta.fields, "runs"]
         read_only_fields = fields
 
-    @extend_schema_field(RunSummarySerializer(many=True))
+    @extend_schema_field(StudyRunSerializer(many=True))
     def get_runs(self, obj) -> list:
-        runs = obj.runs.select_related("architecture").order_by(
-            "architecture__name", "test", "strategy", "regen"
+        runs = (
+            obj.runs.select_related("architecture")
+            .defer("spec", "cycle_trace")
+            .order_by("architecture__name", "test", "strategy", "regen")
         )
-        return RunSummarySerializer(runs, many=True).data
+        return StudyRunSerializer(runs, many=True).data
 
 
 class StudyViewSet(

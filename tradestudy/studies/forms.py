@@ -5,10 +5,11 @@ from __future__ import annotations
 from django import forms
 
 from evstudy.projects.forms import ProjectChoiceMixin, scope, with_project
-from simcore.procedures import refusal
 from tradestudy.architectures.forms import REGEN_CHOICES
 from tradestudy.choices import STRATEGY_FORM_CHOICES, TEST_CHOICES
+from tradestudy.forms import StrategyCheckboxes
 from tradestudy.models import Architecture, Study
+from tradestudy.studies.services import study_problems
 
 
 class StudyForm(ProjectChoiceMixin, forms.ModelForm):
@@ -24,7 +25,7 @@ class StudyForm(ProjectChoiceMixin, forms.ModelForm):
     strategies = forms.MultipleChoiceField(
         choices=STRATEGY_FORM_CHOICES,
         required=False,
-        widget=forms.CheckboxSelectMultiple,
+        widget=StrategyCheckboxes,
         help_text="none: each spec's own strategy",
     )
     regen = forms.MultipleChoiceField(
@@ -51,17 +52,20 @@ class StudyForm(ProjectChoiceMixin, forms.ModelForm):
         if project is not None:
             self.instance.project = project
             self.same_project_errors(project, {"architectures": architectures})
-        # as the API: the non-causal optimum (GO) plans a whole cycle, not a launch
-        for strategy in cleaned.get("strategies") or []:
-            for test in cleaned.get("tests") or []:
-                problem = refusal(strategy, test)
-                if problem:
-                    self.add_error("strategies", problem)
-                    break
         self.instance.tests = list(cleaned.get("tests") or [])
         self.instance.strategies = list(cleaned.get("strategies") or [])
         order = [value for value, _ in REGEN_CHOICES]
         self.instance.regen_options = [
             value == "on" for value in order if value in (cleaned.get("regen") or [])
         ]
+        # the API's check: the runs one request may create, GO only on energy cycles
+        problems = study_problems(
+            architectures,
+            self.instance.tests,
+            self.instance.strategies,
+            self.instance.regen_options,
+        )
+        for field, messages in problems.items():
+            for message in messages:
+                self.add_error(field, message)
         return cleaned

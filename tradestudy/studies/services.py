@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
+from django.core.exceptions import NON_FIELD_ERRORS, ValidationError
 from django.db import transaction
 from django.db.models import Count, Max, Min, Q
 from django.dispatch import receiver
@@ -13,6 +14,7 @@ from django.dispatch import receiver
 import simcore
 from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
+from simcore.procedures import refusal
 from tradestudy.choices import RunStatus
 from tradestudy.figures import ArchitectureFigures, figures_for
 from tradestudy.jobs import transport
@@ -23,6 +25,42 @@ from tradestudy.models import (
     Run,
     Study,
 )
+
+# A study's runs are created in one request; this bounds what one request may ask for.
+MAX_RUNS_PER_STUDY = 1000
+
+
+def study_problems(
+    architectures: Iterable[Architecture],
+    tests: Iterable[str],
+    strategies: Iterable[str] = (),
+    regen_options: Iterable[bool] = (),
+) -> dict[str, list[str]]:
+    """Why a study cannot be queued, by field ({} when it can): more runs than one request
+    may create, or a strategy that cannot run one of its tests (the non-causal optimum, GO,
+    on a performance test), chosen or, with none chosen, an architecture's own."""
+    architectures = list(dict.fromkeys(architectures))
+    tests = list(dict.fromkeys(tests))
+    strategies = list(dict.fromkeys(strategies))
+    problems: dict[str, list[str]] = {}
+    count = len(architectures) * len(tests) * max(1, len(strategies))
+    count *= max(1, len(set(regen_options)))
+    if count > MAX_RUNS_PER_STUDY:
+        problems[NON_FIELD_ERRORS] = [f"{count} runs; at most {MAX_RUNS_PER_STUDY} per study"]
+    for strategy in strategies:
+        problem = next(filter(None, (refusal(strategy, test) for test in tests)), None)
+        if problem:
+            problems.setdefault("strategies", []).append(problem)
+    if not strategies:
+        for architecture in architectures:
+            problem = next(
+                filter(None, (refusal(architecture.strategy, test) for test in tests)), None
+            )
+            if problem:
+                problems.setdefault("architectures", []).append(
+                    f"{architecture.name}: its spec's {problem}"
+                )
+    return problems
 
 
 def create_study(
@@ -48,6 +86,10 @@ def create_study(
         regen_options=list(dict.fromkeys(regen_options)),
         created_by=user if getattr(user, "is_authenticated", False) else None,
     )
+    architectures = list(architectures)
+    problems = study_problems(architectures, study.tests, study.strategies, study.regen_options)
+    if problems:
+        raise ValidationError(problems)
     study.full_clean()
     with transaction.atomic():
         study.save()

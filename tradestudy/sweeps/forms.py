@@ -13,15 +13,17 @@ from simcore.sweep import SENSES
 from tradestudy.choices import TEST_CHOICES
 from tradestudy.forms import (
     REGEN_OR_SPEC,
-    STRATEGY_OR_SPEC,
     ArchitectureJobForm,
     architecture_queryset,
     parameter_choices,
     regen_value,
+    strategy_field,
 )
 from tradestudy.models import Sweep
+from tradestudy.sweeps.services import objective_problem, strategy_problem
 
-SENSE_CHOICES = [(s, s) for s in SENSES]
+SENSE_WORDS = {"min": "lowest is best", "max": "highest is best"}
+SENSE_CHOICES = [(s, SENSE_WORDS.get(s, s)) for s in SENSES]
 
 
 def _axis_fields(n: int, required: bool) -> dict:
@@ -49,7 +51,7 @@ class SweepForm(ArchitectureJobForm):
     parameter_1, start_1, stop_1, num_1, values_1 = _axis_fields(1, True).values()
     parameter_2, start_2, stop_2, num_2, values_2 = _axis_fields(2, False).values()
     tests = forms.MultipleChoiceField(choices=TEST_CHOICES, widget=forms.CheckboxSelectMultiple)
-    strategy = forms.ChoiceField(choices=STRATEGY_OR_SPEC, required=False)
+    strategy = strategy_field()
     regen = forms.ChoiceField(choices=REGEN_OR_SPEC, required=False, label="Regen")
     objective_1 = forms.CharField(
         required=False,
@@ -115,9 +117,18 @@ class SweepForm(ArchitectureJobForm):
             figure = (cleaned.get(f"objective_{n}") or "").strip()
             if figure:
                 objectives.append([figure, cleaned.get(f"sense_{n}") or "min"])
+                # the API's check: an objective the tests report
+                problem = objective_problem(figure, cleaned.get("tests") or [])
+                if problem and cleaned.get("tests"):
+                    self.add_error(f"objective_{n}", problem)
         if len(objectives) == 1:
             missing = "objective_2" if cleaned.get("objective_1") else "objective_1"
             self.add_error(missing, "give two objectives for a Pareto front, or none")
         cleaned["objectives"] = objectives or None
         cleaned["regen"] = regen_value(cleaned.get("regen"))
+        problem = strategy_problem(
+            architecture, cleaned.get("strategy") or "", cleaned.get("tests") or []
+        )
+        if problem:
+            self.add_error("strategy", problem)
         return cleaned

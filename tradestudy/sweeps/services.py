@@ -25,6 +25,7 @@ from evstudy.projects.models import default_project
 from evstudy.sync import sync_row
 from simcore.errors import SpecError
 from simcore.parameters import SWEEP_PARAMETERS, resolve
+from simcore.procedures import ALL, PROCEDURES, parts_of, refusal
 from simcore.spec import parse_spec
 from simcore.sweep import SENSES, SweepAxis, expand, load_sweep, pareto_front, sweep_axis
 from tradestudy.choices import RunStatus, test_names
@@ -85,6 +86,53 @@ def check_objectives(objectives: Any) -> list[list[str]] | None:
     return [list(o) for o in objectives]
 
 
+def reported_figures(tests: Any) -> set[str]:
+    """The figures a sweep of ``tests`` reports, bare (``mpge``) and with their test
+    (``udds.mpge``)."""
+    reported = set()
+    for test in tests:
+        for name in (*parts_of(ALL), *PROCEDURES.names()) if test == ALL else (test,):
+            proc = PROCEDURES.get(name)
+            keys = [f.key for f in proc.figures] if proc is not None else []
+            reported.update(keys, (f"{name}.{key}" for key in keys))
+    return reported
+
+
+def objective_problem(figure: str, tests: Any) -> str | None:
+    """Why ``figure`` cannot be an objective of a sweep of ``tests`` (none of them reports
+    it), or None."""
+    if figure in reported_figures(tests):
+        return None
+    return f"{figure!r} is not a figure of the tests swept"
+
+
+def strategy_problem(architecture: Architecture | None, strategy: str, tests: Any) -> str | None:
+    """Why a sweep of ``tests`` cannot run ``strategy`` or, blank, the architecture's own
+    (the non-causal optimum, GO, on a performance test), or None."""
+    own = not strategy and architecture is not None
+    chosen = architecture.strategy if own else strategy or ""
+    problem = next(filter(None, (refusal(chosen, test) for test in tests)), None)
+    if problem and own:
+        return f"{architecture.name}: its spec's {problem}"
+    return problem
+
+
+def check_sweep(
+    architecture: Architecture, tests: list[str], strategy: str, objectives: Any
+) -> None:
+    """Refuse a sweep whose strategy cannot run its tests or whose objectives they do not
+    report (ValidationError naming the field)."""
+    problems = {}
+    problem = strategy_problem(architecture, strategy, tests)
+    if problem:
+        problems["strategy"] = [problem]
+    wrong = [objective_problem(o[0], tests) for o in check_objectives(objectives) or []]
+    if any(wrong):
+        problems["objectives"] = list(filter(None, wrong))
+    if problems:
+        raise ValidationError(problems)
+
+
 def parse_objectives_param(raw: str) -> list[list[str]]:
     """``ivm60_s:min,range_adjusted_mi:max`` (a query parameter) as objectives."""
     pairs = [item.strip().rsplit(":", 1) for item in raw.split(",") if item.strip()]
@@ -117,6 +165,7 @@ def define_sweep(
     if not isinstance(tests, list) or not tests or any(t not in test_names() for t in tests):
         raise ValidationError({"tests": f"must be a list of {', '.join(test_names())}"})
     tests = list(dict.fromkeys(tests))
+    check_sweep(architecture, tests, strategy, objectives)
     if len(points) * len(tests) > MAX_SWEEP_RUNS:
         raise ValidationError(
             {

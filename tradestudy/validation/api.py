@@ -212,7 +212,7 @@ class ValidationCreateSerializer(serializers.Serializer):
         required=False,
         allow_null=True,
         default=None,
-        min_value=1e-6,
+        min_value=validation_services.MIN_RESAMPLE_S,
         help_text="run on a uniform step of this many s (blank: the log's own time base)",
     )
 

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-import math
-
 from django import forms
 from django.core.exceptions import ValidationError
 
 from tradestudy.forms import (
     REGEN_OR_SPEC,
-    STRATEGY_OR_SPEC,
     ArchitectureJobForm,
     architecture_queryset,
     parse_log_upload,
+    strategy_field,
 )
+from tradestudy.validation.services import resample_problem
 
 
 class ValidationForm(ArchitectureJobForm):
@@ -26,7 +25,7 @@ class ValidationForm(ArchitectureJobForm):
         "motor_torque_front_nm, motor_torque_rear_nm, battery_current_a, battery_voltage_v, soc",
     )
     name = forms.CharField(required=False, max_length=200, help_text="blank: the file's name")
-    strategy = forms.ChoiceField(choices=STRATEGY_OR_SPEC, required=False)
+    strategy = strategy_field()
     regen = forms.ChoiceField(choices=REGEN_OR_SPEC, required=False, label="Regen")
     resample_s = forms.FloatField(
         required=False, label="Resample step (s)", help_text="blank: the log's own time base"
@@ -39,6 +38,7 @@ class ValidationForm(ArchitectureJobForm):
 
     def clean_resample_s(self):
         value = self.cleaned_data.get("resample_s")
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise ValidationError("must be a number > 0")
+        problem = resample_problem(value)  # the API's bound
+        if problem:
+            raise ValidationError(problem)
         return value

@@ -80,6 +80,17 @@ def check_log_fits(document: dict, log: DriveLog, field: str = "log") -> None:
         )
 
 
+# The shortest resample step a validation runs on: one a log's time base could use.
+MIN_RESAMPLE_S = 1e-6
+
+
+def resample_problem(resample_s: float | None) -> str | None:
+    """Why ``resample_s`` cannot be a validation's resample step (None: the log's own)."""
+    if resample_s is not None and not (math.isfinite(resample_s) and resample_s >= MIN_RESAMPLE_S):
+        return f"must be a number of at least {MIN_RESAMPLE_S:g} s"
+    return None
+
+
 def submit_validation(
     architecture: Architecture,
     log: DriveLog,
@@ -93,8 +104,9 @@ def submit_validation(
     commits."""
     document = architecture.to_spec()
     check_log_fits(document, log)
-    if resample_s is not None and not (math.isfinite(resample_s) and resample_s > 0):
-        raise ValidationError({"resample_s": "must be a number > 0"})
+    problem = resample_problem(resample_s)
+    if problem:
+        raise ValidationError({"resample_s": problem})
     job = ValidationRun(
         architecture=architecture,
         log=log,
