@@ -5,16 +5,13 @@ simcore version and spec hash, and bad or foreign choices answer 4xx."""
 
 import csv
 import io
-import itertools
 import re
 import zipfile
-from datetime import timedelta
 from pathlib import Path
 
 import pytest
 from django.conf import settings
 from django.contrib.auth import get_user_model
-from django.utils import timezone
 from openpyxl import load_workbook
 
 import simcore
@@ -25,6 +22,7 @@ from evstudy.report.study import spec_hash
 from evstudy.report.views import pdf_document
 from requirements_db.reference_data import load_reference_data
 from tests.members import join
+from tests.tradestudy.architectures.test_own_figures import a_run
 from tests.tradestudy.jobs.conftest import vehicle_document
 from tradestudy.architectures.services import architecture_from_spec
 from tradestudy.models import Architecture, Run
@@ -45,22 +43,6 @@ SECTIONS = (
     "Trade-off matrix",
     "Appendix: runs cited",
 )
-_seconds = itertools.count()
-
-
-def a_run(architecture, test, results, **fields):
-    """A succeeded run of the architecture as it is now, finished after the previous one."""
-    values = {
-        "architecture": architecture,
-        "test": test,
-        "status": "succeeded",
-        "results": results,
-        "spec": architecture.to_spec(),
-        "simcore_version": simcore.__version__,
-        "finished_at": timezone.now() + timedelta(seconds=next(_seconds)),
-    }
-    values.update(fields)
-    return Run.objects.create(**values)
 
 
 def with_runs(three: list[Architecture]) -> list[Architecture]:
