@@ -403,9 +403,26 @@ def parse_spec(document: Any) -> VehicleSpec:
         raise SpecError("", "a vehicle spec must be a JSON object")
     if "schema" in document and document["schema"] != SCHEMA_ID:
         raise SpecError("schema", f"must be {SCHEMA_ID!r} (got {json.dumps(document['schema'])})")
+    _check_text("", document)
     values = _check_object("", document, SCHEMA)
     _check_consistency(values)
     return VehicleSpec(document=document, values=values)
+
+
+def _check_text(path: str, value: Any) -> None:
+    """Refuse a NUL character (U+0000) in any key or string of the document: it carries nothing
+    a spec needs, and a document holding one cannot be stored (PostgreSQL's jsonb refuses it)."""
+    if isinstance(value, str):
+        if "\x00" in value:
+            raise SpecError(path, "must not contain a NUL character (U+0000)")
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            if isinstance(key, str) and "\x00" in key:
+                raise SpecError(path, "a key must not contain a NUL character (U+0000)")
+            _check_text(_join(path, str(key)), item)
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            _check_text(f"{path}[{index}]", item)
 
 
 def load_spec(path: str | Path) -> VehicleSpec:
